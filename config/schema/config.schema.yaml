@@ -1,0 +1,139 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: Mixer workflow configuration
+description: >
+  Configuration of the mixer study (config/config.yaml).  Checked by
+  snakemake.utils.validate, which also fills in the defaults below.
+type: object
+additionalProperties: false
+
+properties:
+  geometries:
+    description: Chamber shapes to simulate.
+    type: array
+    items: {type: string, enum: [circular, twin]}
+    minItems: 1
+    uniqueItems: true
+    default: [circular, twin]
+
+  rotations:
+    description: Blade rotation senses (co = omega1/omega2 +1, counter = -1).
+    type: array
+    items: {type: string, enum: [co, counter]}
+    minItems: 1
+    uniqueItems: true
+    default: [co, counter]
+
+  re:
+    description: Reynolds numbers Re = L^2 omega / (2 nu).
+    type: array
+    items: {type: number, exclusiveMinimum: 0}
+    minItems: 1
+    uniqueItems: true
+    default: [3.94, 5.91, 7.88]
+
+  sc:
+    description: Schmidt number nu / alpha.
+    type: number
+    exclusiveMinimum: 0
+    default: 1000
+
+  particles:
+    description: Approximate number of fluid particles.
+    type: integer
+    minimum: 200
+    default: 6200
+
+  revolutions:
+    description: Blade revolutions to simulate.
+    type: number
+    exclusiveMinimum: 0
+    default: 15
+
+  scheme:
+    description: Time-stepping scheme.
+    type: string
+    enum: [recoupled, standard]
+    default: recoupled
+
+  beta_t:
+    description: Time-step factor of eq. 28.
+    type: number
+    exclusiveMinimum: 0
+    maximum: 2
+    default: 0.25
+
+  shifting:
+    description: Particle-shifting coefficient (0 disables shifting).
+    type: number
+    minimum: 0
+    default: 0.05
+
+  samples_per_revolution:
+    description: Time-series samples per revolution.
+    type: integer
+    minimum: 1
+    default: 20
+
+  snapshot_revolutions:
+    description: Revolutions at which particle snapshots are stored.
+    type: array
+    items: {type: number, minimum: 0}
+    uniqueItems: true
+    default: [0, 1, 2, 4, 8, 15]
+
+  checkpoint_minutes:
+    description: Wall-time minutes between checkpoints (0 disables them).
+    type: number
+    minimum: 0
+    default: 5
+
+  resume:
+    description: Pass --resume so re-run jobs continue from their checkpoint.
+    type: boolean
+    default: true
+
+  resolutions:
+    description: Sweep over particle counts; empty means [particles].
+    type: array
+    items: {type: integer, minimum: 200}
+    uniqueItems: true
+    default: []
+
+  schemes:
+    description: Sweep over schemes; empty means [scheme].
+    type: array
+    items: {type: string, enum: [recoupled, standard]}
+    uniqueItems: true
+    default: []
+
+  beta_ts:
+    description: Sweep over beta_t; empty means [beta_t].
+    type: array
+    items: {type: number, exclusiveMinimum: 0, maximum: 2}
+    uniqueItems: true
+    default: []
+
+  shiftings:
+    description: Sweep over shifting coefficients; empty means [shifting].
+    type: array
+    items: {type: number, minimum: 0}
+    uniqueItems: true
+    default: []
+
+  table_revolution:
+    description: Revolution at which the table reports mixing index and improvement.
+    type: number
+    exclusiveMinimum: 0
+    default: 15
+
+  results_dir:
+    description: Directory for cases, table, figures and benchmarks.
+    type: string
+    minLength: 1
+    default: results
+
+  logs_dir:
+    description: Directory for job logs.
+    type: string
+    minLength: 1
+    default: logs

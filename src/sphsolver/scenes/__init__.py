@@ -1,0 +1,1 @@
+"""Scenes: one module per scene, each a function returning a Scene."""

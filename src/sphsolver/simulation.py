@@ -1,0 +1,337 @@
+"""Simulation loop: state, adaptive time step (eq. 28), schemes, shifting, watchdog.
+
+Python orchestrates; every per-particle loop is a Numba kernel.  A scene pays
+only for the physics it declares: concentration transport (eq. 27) only if the
+scene has a concentration field, gravity only if g != 0, shifting only if its
+coefficient is > 0.
+"""
+
+import math
+from dataclasses import asdict, dataclass
+
+import numba as nb
+import numpy as np
+
+from . import neighbours
+from . import operators as op
+from . import schemes
+from .shifting import shift_vector, taylor_correct
+
+H_OVER_DX = 2.5  # support radius / spacing: ~19 neighbours (see README)
+
+
+class SimulationDiverged(RuntimeError):
+    """Raised by the watchdog: says when (step, time), where (particle, position), what."""
+
+    def __init__(self, step, time, particle, position, reason):
+        self.step, self.time, self.particle = step, time, particle
+        self.position, self.reason = position, reason
+        super().__init__(
+            f"simulation diverged at step {step}, t = {time:.6g} s: {reason} "
+            f"(fluid particle {particle} at x = {position[0]:.6g}, y = {position[1]:.6g})")
+
+
+@dataclass
+class SolverOptions:
+    """Numerical options (the physics lives in the Scene)."""
+
+    scheme: str = "recoupled"          # 'recoupled' (paper) or 'standard' WCSPH
+    beta_t: float = 0.25               # time-step factor of eq. 28
+    shifting: float = 0.05             # shifting coefficient eps of eq. 29 (0: off)
+    conservative_diffusion: bool = False  # pairwise antisymmetric lap C, no Taylor dC
+    max_density_error: float = 0.05    # watchdog threshold on |rho/rho0 - 1|
+    reorder_every: int = 50            # steps between cell re-orderings of the fluid
+    corrected: bool = True             # False: uncorrected operators (for comparison)
+
+    def validate(self):
+        if self.scheme not in schemes.SCHEMES:
+            raise ValueError(f"scheme: unknown value {self.scheme!r}; allowed: "
+                             f"{', '.join(schemes.SCHEMES)}")
+        if not self.beta_t > 0.0:
+            raise ValueError(f"beta_t: must be > 0, got {self.beta_t}")
+        if not self.shifting >= 0.0:
+            raise ValueError(f"shifting: must be >= 0, got {self.shifting}")
+        if not self.max_density_error > 0.0:
+            raise ValueError(f"max_density_error: must be > 0, got {self.max_density_error}")
+        return self
+
+
+class _State:
+    __slots__ = ("x", "y", "u", "v", "rho", "p", "C", "m")
+
+
+class _Context:
+    """Per-step quantities shared by the operators of one step."""
+
+
+@nb.njit(cache=True)
+def _watch(nf, x, y, u, v, rho, p, rho0, tol, lo, hi, periodic):
+    """First offending fluid particle and a code (0: fine, 1: NaN, 2: left domain, 3: density)."""
+    for i in range(nf):
+        if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(u[i])
+                and math.isfinite(v[i]) and math.isfinite(rho[i]) and math.isfinite(p[i])):
+            return i, 1
+    for i in range(nf):
+        if (not periodic[0] and (x[i] < lo[0] or x[i] > hi[0])) or \
+           (not periodic[1] and (y[i] < lo[1] or y[i] > hi[1])):
+            return i, 2
+    worst = -1
+    err = tol
+    for i in range(nf):
+        e = abs(rho[i] / rho0 - 1.0)
+        if e > err:
+            err = e
+            worst = i
+    if worst >= 0:
+        return worst, 3
+    return -1, 0
+
+
+class Simulation:
+    """One scene advanced in time by the chosen scheme."""
+
+    def __init__(self, scene, options=None):
+        self.scene = scene
+        self.opt = (options or SolverOptions()).validate()
+        self.step_fn = schemes.SCHEMES[self.opt.scheme]
+        sc = scene
+        nf, nbnd = sc.n_fluid, sc.n_boundary
+        self.nf, self.nb = nf, nbnd
+        n = nf + nbnd
+        s = self.s = _State()
+        bset = [b.boundary for b in sc.bodies]
+        s.x = np.concatenate([sc.fluid_x] + [b.x for b in bset])
+        s.y = np.concatenate([sc.fluid_y] + [b.y for b in bset])
+        s.u = np.zeros(n)
+        s.v = np.zeros(n)
+        s.u[:nf] = sc.fluid_u
+        s.v[:nf] = sc.fluid_v
+        s.p = np.full(n, float(sc.p0))
+        s.p[:nf] = sc.fluid_p
+        s.rho = sc.rho0 + (s.p - sc.p0) / sc.c0 ** 2
+        s.m = np.full(n, sc.rho0 * sc.dx ** 2)
+        s.C = None
+        if sc.has_concentration:
+            s.C = np.zeros(n)
+            s.C[:nf] = sc.fluid_C
+        self.ids = np.arange(nf)
+        # boundary reference data (constant) and its body index
+        self._bref = [(b.boundary.x, b.boundary.y, b.boundary.nx, b.boundary.ny) for b in sc.bodies]
+        self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
+        self.t = 0.0
+        self.nstep = 0
+        self.dt = 0.0
+        self.lo = np.asarray(sc.lo, float)
+        self.hi = np.asarray(sc.hi, float)
+        self.periodic = np.array(sc.periodic, np.bool_)
+        self.g = np.asarray(sc.g, float)
+        self.h = sc.h
+        if len(sc.bodies) and np.any(self.bdepth < -1e-12):
+            raise ValueError("boundary depth must be >= 0")
+
+    # ------------------------------------------------------------------ bodies
+    def _place_bodies(self, t):
+        """Boundary positions, normals, rigid velocities and g - a at time t."""
+        nf = self.nf
+        parts = []
+        for body, (xr, yr, nxr, nyr) in zip(self.scene.bodies, self._bref):
+            x, y, u, v, ax, ay = body.motion.apply(t, xr, yr)
+            nx, ny = body.motion.rotate_vectors(t, nxr, nyr)
+            om = np.full(xr.size, body.motion.state(t)[7])
+            parts.append((x, y, u, v, ax, ay, nx, ny, om))
+        if not parts:
+            z = np.zeros(0)
+            return z, z, z, z, z, z, z
+        cat = [np.concatenate([p[k] for p in parts]) for k in range(9)]
+        self.s.x[nf:] = cat[0]
+        self.s.y[nf:] = cat[1]
+        return cat[2], cat[3], self.g[0] - cat[4], self.g[1] - cat[5], cat[6], cat[7], cat[8]
+
+    # ------------------------------------------------------------- time step
+    def stable_dt(self):
+        """Eq. 28 with dmin = initial spacing dx (see README, 'time step')."""
+        sc = self.scene
+        d = sc.dx
+        vmax = math.sqrt(float(np.max(self.s.u[:self.nf] ** 2 + self.s.v[:self.nf] ** 2)))
+        if self.nb:
+            vmax = max(vmax, self._body_speed())
+        lim = [d / (sc.c0 + vmax)]
+        if sc.nu > 0:
+            lim.append(d * d / sc.nu)
+        gmag = float(np.hypot(*self.g))
+        if gmag > 0:
+            lim.append(math.sqrt(d / gmag))
+        if sc.has_concentration and sc.alpha > 0:
+            lim.append(d * d / sc.alpha)
+        return self.opt.beta_t * min(lim)
+
+    def _body_speed(self):
+        if not hasattr(self, "_bspeed"):
+            self._bspeed = 0.0
+        return self._bspeed
+
+    # ------------------------------------------------------------------ step
+    def _context(self):
+        s, nf = self.s, self.nf
+        ctx = _Context()
+        ctx.nf = nf
+        bu, bv, gax, gay, bnx, bny, bom = self._place_bodies(self.t)
+        if bu.size:
+            self._bspeed = float(np.sqrt(np.max(bu * bu + bv * bv)))
+        ctx.bu, ctx.bv, ctx.bgax, ctx.bgay = bu, bv, gax, gay
+        ctx.bnx, ctx.bny, ctx.bomega, ctx.bdepth = bnx, bny, bom, self.bdepth
+        ctx.nl = nl = neighbours.build(s.x, s.y, self.h, self.lo, self.hi, self.periodic,
+                                       nf, bnx, bny, self.bdepth)
+        V = s.m / s.rho
+        V[nf:] = s.m[nf:] / self.scene.rho0
+        ctx.V = V
+        if self.opt.corrected:
+            ctx.B, ctx.Bh = op.correction_tensors(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r,
+                                                  nl.gx, nl.gy, V)
+        else:
+            ctx.B = op.identity_B(nf)
+            ctx.Bh = np.zeros((nf, 3))
+            ctx.Bh[:, 0] = 1.0
+            ctx.Bh[:, 2] = 1.0
+        sc = self.scene
+        ctx.g, ctx.nu, ctx.c0, ctx.rho0, ctx.p0 = self.g, sc.nu, sc.c0, sc.rho0, sc.p0
+        return ctx
+
+    def _concentration_rate(self, ctx):
+        """alpha lap C^n (eq. 27) with insulated walls; returns (rate, grad C)."""
+        s, nf, nl = self.s, self.nf, ctx.nl
+        from .boundaries import boundary_scalar
+        boundary_scalar(nf, self.nb, nl.start, nl.j, nl.w, s.C)
+        gC = op.gradient(nf, nl.start, nl.j, nl.gx, nl.gy, ctx.V, ctx.B, s.C[None, :])
+        if self.opt.conservative_diffusion:
+            lap = op.laplacian_conservative(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx,
+                                            nl.gy, s.m, s.rho, s.C[None, :])[0]
+        else:
+            lap = op.laplacian(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V,
+                               ctx.Bh, s.C[None, :], gC)[0]
+        return self.scene.alpha * lap, gC[0]
+
+    def step(self, dt=None):
+        """Advance one step; dt defaults to the adaptive step of eq. 28."""
+        if self.nstep % self.opt.reorder_every == 0:
+            self._reorder()
+        s, nf, sc = self.s, self.nf, self.scene
+        ctx = self._context()
+        if dt is None:
+            dt = self.stable_dt()
+        conc = self._concentration_rate(ctx) if s.C is not None else None
+        u, v, rho, p, gu, gv, gp = self.step_fn(ctx, s, dt)
+        s.u[:nf], s.v[:nf], s.rho[:nf], s.p[:nf] = u, v, rho, p
+        if conc is not None:
+            s.C[:nf] += dt * conc[0]
+        s.x[:nf] += dt * u
+        s.y[:nf] += dt * v
+        if self.opt.shifting > 0.0:
+            nl = ctx.nl
+            dr = self.opt.shifting * shift_vector(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.V)
+            s.x[:nf] += dr[:, 0]
+            s.y[:nf] += dr[:, 1]
+            taylor_correct(s.u[:nf], gu, dr)
+            taylor_correct(s.v[:nf], gv, dr)
+            p_old = s.p[:nf].copy()
+            taylor_correct(s.p[:nf], gp, dr)
+            s.rho[:nf] += (s.p[:nf] - p_old) / sc.c0 ** 2
+            if conc is not None and not self.opt.conservative_diffusion:
+                taylor_correct(s.C[:nf], conc[1], dr)
+        self._wrap()
+        self.t += dt
+        self.nstep += 1
+        self.dt = dt
+        self._watchdog()
+
+    def run_until(self, t_end, callback=None):
+        """Step until t_end (the last step is shortened to land on it)."""
+        while self.t < t_end * (1.0 - 1e-12):
+            dt = min(self.stable_dt(), t_end - self.t)
+            self.step(dt)
+            if callback is not None:
+                callback(self)
+
+    # --------------------------------------------------------------- helpers
+    def _wrap(self):
+        s, nf = self.s, self.nf
+        for ax, arr in ((0, s.x), (1, s.y)):
+            if self.periodic[ax]:
+                L = self.hi[ax] - self.lo[ax]
+                arr[:nf] = self.lo[ax] + np.mod(arr[:nf] - self.lo[ax], L)
+
+    def _reorder(self):
+        """Sort fluid particles by cell (memory locality); self.ids keeps their identity."""
+        s, nf = self.s, self.nf
+        cx = np.floor((s.x[:nf] - self.lo[0]) / self.h).astype(np.int64)
+        cy = np.floor((s.y[:nf] - self.lo[1]) / self.h).astype(np.int64)
+        perm = np.lexsort((cx, cy))
+        for k in ("x", "y", "u", "v", "rho", "p", "m"):
+            a = getattr(s, k)
+            a[:nf] = a[:nf][perm]
+        if s.C is not None:
+            s.C[:nf] = s.C[:nf][perm]
+        self.ids = self.ids[perm]
+
+    def _watchdog(self):
+        s, nf = self.s, self.nf
+        i, code = _watch(nf, s.x, s.y, s.u, s.v, s.rho, s.p, self.scene.rho0,
+                         self.opt.max_density_error, self.lo, self.hi, self.periodic)
+        if code == 0 and s.C is not None and not np.all(np.isfinite(s.C[:nf])):
+            i, code = int(np.argmin(np.isfinite(s.C[:nf]))), 1
+        if code:
+            what = {1: "non-finite value (NaN or inf)",
+                    2: "particle left the domain",
+                    3: f"density error |rho/rho0 - 1| = {abs(s.rho[i] / self.scene.rho0 - 1):.3g} "
+                       f"above {self.opt.max_density_error:g}"}[code]
+            raise SimulationDiverged(self.nstep, self.t, int(self.ids[i]),
+                                     (float(s.x[i]), float(s.y[i])), what)
+
+    # -------------------------------------------------------------- outputs
+    def fluid(self):
+        """Fluid arrays in the scene's original particle order."""
+        s, nf = self.s, self.nf
+        inv = np.empty(nf, np.int64)
+        inv[self.ids] = np.arange(nf)
+        out = {k: getattr(s, k)[:nf][inv].copy() for k in ("x", "y", "u", "v", "p", "rho")}
+        if s.C is not None:
+            out["C"] = s.C[:nf][inv].copy()
+        return out
+
+    def diagnostics(self):
+        s, nf = self.s, self.nf
+        d = {"kinetic_energy": float(0.5 * np.sum(s.m[:nf] * (s.u[:nf] ** 2 + s.v[:nf] ** 2))),
+             "max_density_error": float(np.max(np.abs(s.rho[:nf] / self.scene.rho0 - 1.0)))}
+        if s.C is not None:
+            d["total_concentration"] = float(np.sum(s.m[:nf] * s.C[:nf]) / self.scene.rho0)
+        return d
+
+    def checkpoint(self):
+        """Everything needed to continue bit-for-bit (plain arrays, for np.savez)."""
+        s, nf = self.s, self.nf
+        d = {k: getattr(s, k)[:nf].copy() for k in ("x", "y", "u", "v", "rho", "p", "m")}
+        if s.C is not None:
+            d["C"] = s.C[:nf].copy()
+        d["ids"] = self.ids.copy()
+        d["t"] = np.float64(self.t)
+        d["nstep"] = np.int64(self.nstep)
+        d["dt"] = np.float64(self.dt)
+        d["boundary_p"] = s.p[nf:].copy()
+        return d
+
+    def restore(self, d):
+        s, nf = self.s, self.nf
+        if d["x"].size != nf:
+            raise ValueError(f"checkpoint has {d['x'].size} fluid particles, scene has {nf}")
+        for k in ("x", "y", "u", "v", "rho", "p", "m"):
+            getattr(s, k)[:nf] = d[k]
+        if s.C is not None:
+            s.C[:nf] = d["C"]
+        s.p[nf:] = d["boundary_p"]
+        self.ids = np.asarray(d["ids"], np.int64).copy()
+        self.t = float(d["t"])
+        self.nstep = int(d["nstep"])
+        self.dt = float(d["dt"])
+
+    def options_dict(self):
+        return asdict(self.opt)
