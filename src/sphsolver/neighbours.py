@@ -32,9 +32,10 @@ from .kernel import wendland_dwdr, wendland_w
 class NeighbourList:
     """CSR neighbour list of one step (arrays only; built by :func:`build`)."""
 
-    __slots__ = ("start", "j", "rx", "ry", "r", "w", "gx", "gy")
+    __slots__ = ("start", "j", "rx", "ry", "r", "w", "gx", "gy", "_store")
 
     def __init__(self, start, j, rx, ry, r, w, gx, gy):
+        self._store = None
         self.start, self.j = start, j
         self.rx, self.ry, self.r = rx, ry, r
         self.w, self.gx, self.gy = w, gx, gy
@@ -72,119 +73,121 @@ def _cells(x, y, lo, hi, h):
     return ncx, ncy, cell, count, order
 
 
-@nb.njit(cache=True)
-def _axis_offsets(c, nc, periodic):
-    """Neighbour cell indices along one axis (unique, wrapped if periodic)."""
-    out = np.empty(3, np.int64)
-    k = 0
-    for d in (-1, 0, 1):
-        cc = c + d
-        if periodic:
-            cc = cc % nc
-        elif cc < 0 or cc >= nc:
-            continue
-        dup = False
-        for m in range(k):
-            if out[m] == cc:
-                dup = True
-        if not dup:
-            out[k] = cc
-            k += 1
-    return out[:k]
+@nb.njit(cache=True, inline="always")
+def _neighbour_cell(c, d, nc, periodic):
+    """Index of the cell c + d along one axis, or -1 outside a non-periodic axis."""
+    cc = c + d
+    if periodic:
+        if cc < 0:
+            cc += nc
+        elif cc >= nc:
+            cc -= nc
+    elif cc < 0 or cc >= nc:
+        return -1
+    return cc
 
 
 @nb.njit(cache=True, inline="always")
-def _pair(i, j, x, y, nfluid, bnx, bny, bdepth, period, periodic, h, tol):
-    """Return (ok, rx, ry, r) for the ordered pair (i, j)."""
-    if i == j:
-        return False, 0.0, 0.0, 0.0
-    if i >= nfluid and j >= nfluid:
-        return False, 0.0, 0.0, 0.0
-    rx = x[i] - x[j]
-    ry = y[i] - y[j]
+def _min_image(rx, ry, px, py, periodic):
     if periodic[0]:
-        rx -= period[0] * round(rx / period[0])
+        if rx > 0.5 * px:
+            rx -= px
+        elif rx < -0.5 * px:
+            rx += px
     if periodic[1]:
-        ry -= period[1] * round(ry / period[1])
-    r2 = rx * rx + ry * ry
-    if r2 >= h * h:
-        return False, 0.0, 0.0, 0.0
-    if i >= nfluid or j >= nfluid:
-        # visibility of the boundary particle b from the fluid particle f
-        if i >= nfluid:
-            b = i - nfluid
-            height = -(rx * bnx[b] + ry * bny[b]) - bdepth[b]
-        else:
-            b = j - nfluid
-            height = rx * bnx[b] + ry * bny[b] - bdepth[b]
-        if height <= -tol:
-            return False, 0.0, 0.0, 0.0
-    return True, rx, ry, math.sqrt(r2)
+        if ry > 0.5 * py:
+            ry -= py
+        elif ry < -0.5 * py:
+            ry += py
+    return rx, ry
+
+
+@nb.njit(cache=True, inline="always")
+def _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
+    """Fluid-boundary visibility (see module docstring); boundary-boundary never."""
+    if i < nfluid and j < nfluid:
+        return True
+    if i >= nfluid and j >= nfluid:
+        return False
+    if i >= nfluid:
+        b = i - nfluid
+        height = -(rx * bnx[b] + ry * bny[b]) - bdepth[b]
+    else:
+        b = j - nfluid
+        height = rx * bnx[b] + ry * bny[b] - bdepth[b]
+    return height > -tol
 
 
 @nb.njit(cache=True, parallel=True)
-def _build(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol):
+def _candidates(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cap):
+    """One search pass: up to cap neighbours per particle into fixed-width buffers."""
     n = x.size
     ncx, ncy, cell, cstart, order = _cells(x, y, lo, hi, h)
-    period = hi - lo
-    counts = np.zeros(n + 1, np.int64)
+    px = hi[0] - lo[0]
+    py = hi[1] - lo[1]
+    h2 = h * h
+    cnt = np.zeros(n, np.int64)
+    buf = np.empty((n, cap), np.int64)
     for i in nb.prange(n):
         cx = cell[i] % ncx
         cy = cell[i] // ncx
-        ox = _axis_offsets(cx, ncx, periodic[0])
-        oy = _axis_offsets(cy, ncy, periodic[1])
+        xi = x[i]
+        yi = y[i]
         k = 0
-        for a in range(oy.size):
-            for b in range(ox.size):
-                c = oy[a] * ncx + ox[b]
-                for m in range(cstart[c], cstart[c + 1]):
-                    ok, _, _, _ = _pair(i, order[m], x, y, nfluid, bnx, bny, bdepth,
-                                        period, periodic, h, tol)
-                    if ok:
-                        k += 1
-        counts[i + 1] = k
-    for i in range(n):
-        counts[i + 1] += counts[i]
-    m_tot = counts[n]
-    jj = np.empty(m_tot, np.int64)
-    rxa = np.empty(m_tot)
-    rya = np.empty(m_tot)
-    ra = np.empty(m_tot)
-    wa = np.empty(m_tot)
-    gxa = np.empty(m_tot)
-    gya = np.empty(m_tot)
-    for i in nb.prange(n):
-        cx = cell[i] % ncx
-        cy = cell[i] // ncx
-        ox = _axis_offsets(cx, ncx, periodic[0])
-        oy = _axis_offsets(cy, ncy, periodic[1])
-        k = counts[i]
-        for a in range(oy.size):
-            for b in range(ox.size):
-                c = oy[a] * ncx + ox[b]
+        for dy in range(-1, 2):
+            cyy = _neighbour_cell(cy, dy, ncy, periodic[1])
+            if cyy < 0:
+                continue
+            for dx in range(-1, 2):
+                cxx = _neighbour_cell(cx, dx, ncx, periodic[0])
+                if cxx < 0:
+                    continue
+                c = cyy * ncx + cxx
                 for m in range(cstart[c], cstart[c + 1]):
                     j = order[m]
-                    ok, rx, ry, r = _pair(i, j, x, y, nfluid, bnx, bny, bdepth,
-                                          period, periodic, h, tol)
-                    if ok:
-                        jj[k] = j
-                        rxa[k] = rx
-                        rya[k] = ry
-                        ra[k] = r
-                        wa[k] = wendland_w(r, h)
-                        dw = wendland_dwdr(r, h)
-                        if r > 0.0:
-                            gxa[k] = dw * rx / r
-                            gya[k] = dw * ry / r
-                        else:  # coincident particles: no direction, no force
-                            gxa[k] = 0.0
-                            gya[k] = 0.0
-                        k += 1
-    return counts, jj, rxa, rya, ra, wa, gxa, gya
+                    if j == i:
+                        continue
+                    rx, ry = _min_image(xi - x[j], yi - y[j], px, py, periodic)
+                    if rx * rx + ry * ry >= h2:
+                        continue
+                    if not _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
+                        continue
+                    if k < cap:
+                        buf[i, k] = j
+                    k += 1
+        cnt[i] = k
+    return cnt, buf
+
+
+@nb.njit(cache=True, parallel=True)
+def _compact(x, y, lo, hi, periodic, h, cnt, buf, start, jj, rxa, rya, ra, wa, gxa, gya):
+    """Fill the CSR arrays (r_ij, |r_ij|, W_ij, grad_i W_ij) from the candidate buffers."""
+    n = x.size
+    px = hi[0] - lo[0]
+    py = hi[1] - lo[1]
+    for i in nb.prange(n):
+        s0 = start[i]
+        for k in range(cnt[i]):
+            j = buf[i, k]
+            rx, ry = _min_image(x[i] - x[j], y[i] - y[j], px, py, periodic)
+            r = math.sqrt(rx * rx + ry * ry)
+            q = s0 + k
+            jj[q] = j
+            rxa[q] = rx
+            rya[q] = ry
+            ra[q] = r
+            wa[q] = wendland_w(r, h)
+            if r > 0.0:
+                dw = wendland_dwdr(r, h) / r
+                gxa[q] = dw * rx
+                gya[q] = dw * ry
+            else:  # coincident particles: no direction, no force
+                gxa[q] = 0.0
+                gya[q] = 0.0
 
 
 def build(x, y, h, lo, hi, periodic=(False, False), nfluid=None,
-          bnx=None, bny=None, bdepth=None, tol=None):
+          bnx=None, bny=None, bdepth=None, tol=None, reuse=None):
     """Build the neighbour list of all particles within support radius h.
 
     x, y      : positions (fluid first, then boundary particles)
@@ -194,6 +197,7 @@ def build(x, y, h, lo, hi, periodic=(False, False), nfluid=None,
     nfluid    : number of fluid particles (default: all are fluid)
     bnx, bny, bdepth : wall normal and depth of each boundary particle
     tol       : visibility tolerance (default h / 5)
+    reuse     : a previous NeighbourList whose storage may be overwritten
     """
     x = np.ascontiguousarray(x, np.float64)
     y = np.ascontiguousarray(y, np.float64)
@@ -210,8 +214,34 @@ def build(x, y, h, lo, hi, periodic=(False, False), nfluid=None,
     lo = np.asarray(lo, np.float64)
     hi = np.asarray(hi, np.float64)
     per = np.array(periodic, np.bool_)
-    if np.any(per & ((hi - lo) < 2.0 * h)):
-        raise ValueError("a periodic axis must be at least two support radii long")
-    out = _build(x, y, nfluid, np.asarray(bnx, np.float64), np.asarray(bny, np.float64),
-                 np.asarray(bdepth, np.float64), lo, hi, per, float(h), float(tol))
-    return NeighbourList(*out)
+    if np.any(per & ((hi - lo) < 3.0 * h)):
+        raise ValueError("a periodic axis must be at least three support radii long")
+    args = (np.asarray(bnx, np.float64), np.asarray(bny, np.float64),
+            np.asarray(bdepth, np.float64), lo, hi, per, float(h), float(tol))
+    cap = _CAP[0]
+    while True:
+        cnt, buf = _candidates(x, y, nfluid, *args, cap)
+        kmax = int(cnt.max()) if n else 0
+        if kmax <= cap:
+            break
+        cap = _CAP[0] = int(1.5 * kmax) + 1  # crowded particles: widen the buffer, redo
+    start = np.zeros(n + 1, np.int64)
+    np.cumsum(cnt, out=start[1:])
+    m = int(start[-1])
+    # reuse the previous step's arrays: fresh multi-MB allocations each step cost
+    # as much as the search itself (page faults on first touch)
+    arrays = _workspace(reuse, m)
+    _compact(x, y, lo, hi, per, float(h), cnt, buf, start, *arrays)
+    nl = NeighbourList(start, *(a[:m] for a in arrays))
+    nl._store = arrays
+    return nl
+
+
+_CAP = [40]  # neighbour buffer width; grows on demand and stays grown
+
+
+def _workspace(reuse, m):
+    if reuse is not None and reuse._store is not None and reuse._store[0].size >= m:
+        return reuse._store
+    m = int(1.2 * m) + 16
+    return (np.empty(m, np.int64),) + tuple(np.empty(m) for _ in range(6))

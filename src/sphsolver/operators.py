@@ -51,8 +51,9 @@ def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
             rr = r[k]
             if rr <= 0.0:
                 continue
-            ex = x_ / rr
-            ey = y_ / rr
+            inv = 1.0 / rr
+            ex = x_ * inv
+            ey = y_ * inv
             wx = vj * gx[k]
             wy = vj * gy[k]
             m11 += x_ * wx
@@ -133,14 +134,17 @@ def gradient(nf, start, nbr, gx, gy, V, B, f):
     out = np.zeros((nfield, nf, 2))
     for i in nb.prange(nf):
         b11 = B[i, 0]; b12 = B[i, 1]; b21 = B[i, 2]; b22 = B[i, 3]
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            cx = V[j] * (b11 * gx[k] + b12 * gy[k])
-            cy = V[j] * (b21 * gx[k] + b22 * gy[k])
-            for q in range(nfield):
-                df = f[q, j] - f[q, i]
-                out[q, i, 0] += df * cx
-                out[q, i, 1] += df * cy
+        for q in range(nfield):  # field loop outside: accumulators stay in registers
+            fi = f[q, i]
+            sx = 0.0
+            sy = 0.0
+            for k in range(start[i], start[i + 1]):
+                j = nbr[k]
+                df = V[j] * (f[q, j] - fi)
+                sx += df * gx[k]
+                sy += df * gy[k]
+            out[q, i, 0] = b11 * sx + b12 * sy
+            out[q, i, 1] = b21 * sx + b22 * sy
     return out
 
 
@@ -172,19 +176,23 @@ def laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, Bh, f, grad):
     out = np.zeros((nfield, nf))
     for i in nb.prange(nf):
         h11 = Bh[i, 0]; h12 = Bh[i, 1]; h22 = Bh[i, 2]
-        for k in range(start[i], start[i + 1]):
-            rr = r[k]
-            if rr <= 0.0:
-                continue
-            j = nbr[k]
-            ex = rx[k] / rr
-            ey = ry[k] / rr
-            # B^ : (e (x) dW), B^ symmetric
-            c = 2.0 * V[j] * (h11 * ex * gx[k] + h12 * (ex * gy[k] + ey * gx[k])
-                              + h22 * ey * gy[k])
-            for q in range(nfield):
-                br = (f[q, i] - f[q, j]) / rr - (ex * grad[q, i, 0] + ey * grad[q, i, 1])
-                out[q, i] += c * br
+        for q in range(nfield):  # field loop outside: accumulators stay in registers
+            fi = f[q, i]
+            g0 = grad[q, i, 0]
+            g1 = grad[q, i, 1]
+            acc = 0.0
+            for k in range(start[i], start[i + 1]):
+                rr = r[k]
+                if rr <= 0.0:
+                    continue
+                inv = 1.0 / rr
+                ex = rx[k] * inv
+                ey = ry[k] * inv
+                # B^ : (e (x) dW) with B^ symmetric
+                c = V[nbr[k]] * (h11 * ex * gx[k] + h12 * (ex * gy[k] + ey * gx[k])
+                                 + h22 * ey * gy[k])
+                acc += c * ((fi - f[q, nbr[k]]) * inv - (ex * g0 + ey * g1))
+            out[q, i] = 2.0 * acc
     return out
 
 

@@ -87,6 +87,29 @@ def _watch(nf, x, y, u, v, rho, p, rho0, tol, lo, hi, periodic):
     return -1, 0
 
 
+@nb.njit(cache=True)
+def _crossed_wall(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, limit):
+    """First fluid particle lying behind the surface of its nearest wall-row particle.
+
+    height = (r_f - r_b) . n_b for the nearest visible boundary particle of depth 0;
+    a height below -limit means the particle has crossed that wall.
+    """
+    for i in range(nf):
+        best = 1e300
+        height = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            if j < nf:
+                continue
+            b = j - nf
+            if bdepth[b] == 0.0 and r[k] < best:
+                best = r[k]
+                height = rx[k] * bnx[b] + ry[k] * bny[b]
+        if height < -limit:
+            return i
+    return -1
+
+
 class Simulation:
     """One scene advanced in time by the chosen scheme."""
 
@@ -118,6 +141,7 @@ class Simulation:
         # boundary reference data (constant) and its body index
         self._bref = [(b.boundary.x, b.boundary.y, b.boundary.nx, b.boundary.ny) for b in sc.bodies]
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
+        self._nl = None  # last neighbour list (its storage is reused)
         self.t = 0.0
         self.nstep = 0
         self.dt = 0.0
@@ -180,8 +204,10 @@ class Simulation:
             self._bspeed = float(np.sqrt(np.max(bu * bu + bv * bv)))
         ctx.bu, ctx.bv, ctx.bgax, ctx.bgay = bu, bv, gax, gay
         ctx.bnx, ctx.bny, ctx.bomega, ctx.bdepth = bnx, bny, bom, self.bdepth
+        self._bn = (bnx, bny)
         ctx.nl = nl = neighbours.build(s.x, s.y, self.h, self.lo, self.hi, self.periodic,
-                                       nf, bnx, bny, self.bdepth)
+                                       nf, bnx, bny, self.bdepth, reuse=self._nl)
+        self._nl = nl
         V = s.m / s.rho
         V[nf:] = s.m[nf:] / self.scene.rho0
         ctx.V = V
@@ -279,11 +305,20 @@ class Simulation:
                          self.opt.max_density_error, self.lo, self.hi, self.periodic)
         if code == 0 and s.C is not None and not np.all(np.isfinite(s.C[:nf])):
             i, code = int(np.argmin(np.isfinite(s.C[:nf]))), 1
+        if code == 0 and self.nb and self._nl is not None:
+            # positions moved since the list was built: still a valid test, as a
+            # particle moves far less than dx per step
+            nl = self._nl
+            i = _crossed_wall(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, self._bn[0], self._bn[1],
+                              self.bdepth, 0.25 * self.scene.dx)
+            code = 4 if i >= 0 else 0
         if code:
             what = {1: "non-finite value (NaN or inf)",
                     2: "particle left the domain",
                     3: f"density error |rho/rho0 - 1| = {abs(s.rho[i] / self.scene.rho0 - 1):.3g} "
-                       f"above {self.opt.max_density_error:g}"}[code]
+                       f"above {self.opt.max_density_error:g}",
+                    4: "particle crossed a wall (behind the surface of its nearest wall particle)"
+                    }[code]
             raise SimulationDiverged(self.nstep, self.t, int(self.ids[i]),
                                      (float(s.x[i]), float(s.y[i])), what)
 

@@ -1,0 +1,196 @@
+"""One mixer case, from parameters to a CF-style NetCDF file (paper section 7).
+
+Used by ``workflow/scripts/run_case.py`` (by hand and from Snakemake):
+builds the scene, runs it for the requested revolutions, samples the mixing
+index (eq. 43) and diagnostics, stores particle snapshots, writes checkpoints
+every few minutes and resumes from them, and writes the result atomically.
+"""
+
+import logging
+import math
+import os
+import time
+
+import numpy as np
+import xarray as xr
+
+from . import io
+from .analytical import mixing_index
+from .simulation import Simulation, SimulationDiverged, SolverOptions
+
+log = logging.getLogger("sphsolver.mixer")
+
+SERIES = {
+    "mixing_index": ("1", "mixing index D_l (paper eq. 43)"),
+    "kinetic_energy": ("J m-1", "kinetic energy of the fluid per unit depth"),
+    "max_density_error": ("1", "max |rho/rho0 - 1| over fluid particles"),
+    "total_concentration": ("m2", "sum of m_i C_i / rho0 over fluid particles"),
+    "dt": ("s", "last time step"),
+}
+SNAP = {"x": ("m", "x position"), "y": ("m", "y position"), "u": ("m s-1", "x velocity"),
+        "v": ("m s-1", "y velocity"), "p": ("Pa", "pressure"), "C": ("1", "concentration")}
+
+
+class _Recorder:
+    """Time series and snapshots collected during a run (checkpointable arrays)."""
+
+    def __init__(self, nsnap, nf):
+        self.series = {k: [] for k in ("time", "revolution", *SERIES)}
+        self.snap = {k: np.full((nsnap, nf), np.nan) for k in SNAP}
+        self.snap_done = np.zeros(nsnap, bool)
+
+    def to_arrays(self):
+        d = {"rec_" + k: np.asarray(v, float) for k, v in self.series.items()}
+        d.update({"snap_" + k: v for k, v in self.snap.items()})
+        d["snap_done"] = self.snap_done
+        return d
+
+    def from_arrays(self, d):
+        self.series = {k: list(d["rec_" + k]) for k in self.series}
+        self.snap = {k: d["snap_" + k].copy() for k in SNAP}
+        self.snap_done = d["snap_done"].copy()
+
+
+def _sample(sim, rec, t_rev, C_mean):
+    f = sim.fluid()
+    dg = sim.diagnostics()
+    rec.series["time"].append(sim.t)
+    rec.series["revolution"].append(sim.t / t_rev)
+    rec.series["mixing_index"].append(mixing_index(f["C"], C_mean))
+    for k in ("kinetic_energy", "max_density_error", "total_concentration"):
+        rec.series[k].append(dg[k])
+    rec.series["dt"].append(sim.dt)
+    return f
+
+
+def _dataset(rec, scene, params, snap_revs, half, info):
+    s = rec.series
+    ds = xr.Dataset(coords={"time": ("time", np.asarray(s["time"]),
+                                     {"units": "s", "long_name": "time", "axis": "T"})})
+    ds = ds.assign_coords(revolution=("time", np.asarray(s["revolution"]),
+                                      {"units": "1", "long_name": "blade revolutions"}))
+    for k, (units, name) in SERIES.items():
+        ds[k] = ("time", np.asarray(s[k]), {"units": units, "long_name": name})
+    ds = ds.assign_coords(snapshot_revolution=("snapshot", np.asarray(snap_revs, float),
+                                               {"units": "1", "long_name": "revolution of snapshot"}))
+    for k, (units, name) in SNAP.items():
+        ds["snap_" + k] = (("snapshot", "particle"), rec.snap[k],
+                           {"units": units, "long_name": name})
+    ds["snap_half"] = ("particle", half.astype(np.int8),
+                       {"units": "1", "long_name": "initial half (1 upper, 0 lower)"})
+    attrs = dict(params)
+    attrs.update(info)
+    ds.attrs = io.global_attrs("Two-blade mixer: mixing index time series and snapshots", attrs)
+    return ds
+
+
+def _write_vtk(folder, rev, f):
+    from pyevtk.hl import pointsToVTK  # well-kept writer of ParaView-readable .vtu files
+    os.makedirs(folder, exist_ok=True)
+    z = np.zeros_like(f["x"])
+    pointsToVTK(os.path.join(folder, f"snapshot_rev{rev:g}"), np.ascontiguousarray(f["x"]),
+                np.ascontiguousarray(f["y"]), z,
+                data={k: np.ascontiguousarray(f[k]) for k in ("u", "v", "p", "C")})
+
+
+def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revolutions=15.0,
+             scheme="recoupled", beta_t=0.25, shifting=0.05, scene=None,
+             samples_per_revolution=20, snapshots=(0, 1, 2, 4, 8, 15), checkpoint_minutes=5.0,
+             resume=False, vtk=None, conservative_diffusion=False, threads=None,
+             progress_percent=5.0):
+    """Run one mixer case and write ``output`` (NetCDF).  Returns the Dataset.
+
+    On divergence the series recorded so far go to ``<output stem>.partial.nc``
+    (attribute ``status`` holds the watchdog's diagnosis) and the error is re-raised.
+    """
+    from .scenes.mixer import build_mixer
+    if threads:
+        import numba
+        numba.set_num_threads(int(threads))
+    scn = build_mixer(geometry=geometry, rotation=rotation, re=re, sc=sc, particles=particles,
+                      revolutions=revolutions, scene_file=scene)
+    opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
+                         conservative_diffusion=conservative_diffusion)
+    sim = Simulation(scn, opts)
+    omega = abs(float(scn.params["omega"]))
+    t_rev = 2 * math.pi / omega
+    C0 = scn.fluid_C
+    C_mean = float(np.mean(C0))
+    half = np.asarray(scn.labels.get("half", C0 > 0.5))
+    snap_revs = sorted({float(r) for r in snapshots if r <= revolutions + 1e-9})
+    params = dict(geometry=geometry, rotation=rotation, re=float(re), sc=float(sc),
+                  particles=int(particles), revolutions=float(revolutions), scheme=scheme,
+                  beta_t=float(beta_t), shifting=float(shifting),
+                  conservative_diffusion=bool(conservative_diffusion),
+                  samples_per_revolution=int(samples_per_revolution),
+                  scene_file=scene or "", omega=omega, t_revolution=t_rev)
+    params.update({"scene_" + k: v for k, v in scn.params.items() if k not in params})
+    rec = _Recorder(len(snap_revs), scn.n_fluid)
+    ckpt = os.fspath(output) + ".ckpt.npz"
+    wall_before = 0.0
+    if resume and os.path.exists(ckpt):
+        d = io.load_npz(ckpt)
+        sim.restore(d)
+        rec.from_arrays(d)
+        wall_before = float(d["wall_time_s"])
+        log.info("resumed from %s at revolution %.3f (step %d)", ckpt, sim.t / t_rev, sim.nstep)
+    n_samples = int(round(revolutions * samples_per_revolution))
+    sample_times = np.linspace(0.0, revolutions * t_rev, n_samples + 1)
+    t_start = time.time()
+    last_ckpt = time.time()
+    last_report = -1.0
+    steps0 = sim.nstep
+    rev_start = sim.t / t_rev
+    status = "complete"
+    try:
+        for k, ts in enumerate(sample_times):
+            if k < len(rec.series["time"]):
+                continue  # already recorded before the checkpoint
+            sim.run_until(ts)
+            f = _sample(sim, rec, t_rev, C_mean)
+            rev = sim.t / t_rev
+            for m, r in enumerate(snap_revs):
+                if not rec.snap_done[m] and rev >= r - 1e-9:
+                    for key in SNAP:
+                        rec.snap[key][m] = f[key]
+                    rec.snap_done[m] = True
+                    if vtk:
+                        _write_vtk(vtk, r, f)
+            pct = 100.0 * rev / revolutions
+            if pct - last_report >= progress_percent or k == n_samples:
+                el = time.time() - t_start
+                sps = (sim.nstep - steps0) / el if el > 0 else 0.0
+                eta = el / max(rev - rev_start, 1e-12) * (revolutions - rev)
+                log.info("%s/%s Re=%g: revolution %.2f/%g (%.0f%%), D=%.4f, %.0f steps/s, "
+                         "ETA %.0f s", geometry, rotation, re, rev, revolutions, pct,
+                         rec.series["mixing_index"][-1], sps, eta)
+                last_report = pct
+            if checkpoint_minutes and time.time() - last_ckpt > 60.0 * checkpoint_minutes \
+                    and k < n_samples:
+                d = sim.checkpoint()
+                d.update(rec.to_arrays())
+                d["wall_time_s"] = np.float64(wall_before + time.time() - t_start)
+                io.save_npz_atomic(ckpt, d)
+                last_ckpt = time.time()
+    except SimulationDiverged as err:
+        status = f"diverged: {err}"
+        log.error("%s", err)
+    info = dict(n_fluid_particles=scn.n_fluid, n_total_particles=scn.n_fluid + scn.n_boundary,
+                steps=sim.nstep, wall_time_s=wall_before + time.time() - t_start, status=status,
+                total_concentration_drift=_drift(rec))
+    ds = _dataset(rec, scn, params, snap_revs, half, info)
+    if status != "complete":
+        stem = os.path.splitext(os.fspath(output))[0]
+        io.write_atomic(ds, stem + ".partial.nc")
+        raise SimulationDiverged(err.step, err.time, err.particle, err.position, err.reason)
+    io.write_atomic(ds, output)
+    if os.path.exists(ckpt):
+        os.remove(ckpt)
+    return ds
+
+
+def _drift(rec):
+    tc = rec.series["total_concentration"]
+    if len(tc) < 2 or tc[0] == 0:
+        return 0.0
+    return float(abs(tc[-1] - tc[0]) / abs(tc[0]))
