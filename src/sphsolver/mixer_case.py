@@ -130,6 +130,10 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
     wall_before = 0.0
     if resume and os.path.exists(ckpt):
         d = io.load_npz(ckpt)
+        stored = str(d.get("params", ""))
+        if stored != repr(sorted(params.items())):
+            raise ValueError(f"resume: checkpoint {ckpt} was made with other parameters; "
+                             "delete it or run without --resume")
         sim.restore(d)
         rec.from_arrays(d)
         wall_before = float(d["wall_time_s"])
@@ -142,6 +146,7 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
     steps0 = sim.nstep
     rev_start = sim.t / t_rev
     status = "complete"
+    failure = None
     try:
         for k, ts in enumerate(sample_times):
             if k < len(rec.series["time"]):
@@ -170,11 +175,13 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
                 d = sim.checkpoint()
                 d.update(rec.to_arrays())
                 d["wall_time_s"] = np.float64(wall_before + time.time() - t_start)
+                d["params"] = np.array(repr(sorted(params.items())))
                 io.save_npz_atomic(ckpt, d)
                 last_ckpt = time.time()
-    except SimulationDiverged as err:
-        status = f"diverged: {err}"
-        log.error("%s", err)
+    except SimulationDiverged as exc:
+        failure = exc
+        status = f"diverged: {exc}"
+        log.error("%s", exc)
     info = dict(n_fluid_particles=scn.n_fluid, n_total_particles=scn.n_fluid + scn.n_boundary,
                 steps=sim.nstep, wall_time_s=wall_before + time.time() - t_start, status=status,
                 total_concentration_drift=_drift(rec))
@@ -182,7 +189,7 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
     if status != "complete":
         stem = os.path.splitext(os.fspath(output))[0]
         io.write_atomic(ds, stem + ".partial.nc")
-        raise SimulationDiverged(err.step, err.time, err.particle, err.position, err.reason)
+        raise failure
     io.write_atomic(ds, output)
     if os.path.exists(ckpt):
         os.remove(ckpt)

@@ -32,10 +32,9 @@ from .kernel import wendland_dwdr, wendland_w
 class NeighbourList:
     """CSR neighbour list of one step (arrays only; built by :func:`build`)."""
 
-    __slots__ = ("start", "j", "rx", "ry", "r", "w", "gx", "gy", "_store")
+    __slots__ = ("start", "j", "rx", "ry", "r", "w", "gx", "gy")
 
     def __init__(self, start, j, rx, ry, r, w, gx, gy):
-        self._store = None
         self.start, self.j = start, j
         self.rx, self.ry, self.r = rx, ry, r
         self.w, self.gx, self.gy = w, gx, gy
@@ -119,13 +118,17 @@ def _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
 
 
 @nb.njit(cache=True, parallel=True)
-def _candidates(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cap):
-    """One search pass: up to cap neighbours per particle into fixed-width buffers."""
+def _candidates(x, y, nfluid, lo, hi, periodic, hs, cap):
+    """Search pass: neighbours within hs (cells of size hs) into fixed-width buffers.
+
+    Boundary-boundary pairs are skipped; the support radius and visibility are
+    applied by :func:`_count` and :func:`_fill`, every step.
+    """
     n = x.size
-    ncx, ncy, cell, cstart, order = _cells(x, y, lo, hi, h)
+    ncx, ncy, cell, cstart, order = _cells(x, y, lo, hi, hs)
     px = hi[0] - lo[0]
     py = hi[1] - lo[1]
-    h2 = h * h
+    h2 = hs * hs
     cnt = np.zeros(n, np.int64)
     buf = np.empty((n, cap), np.int64)
     for i in nb.prange(n):
@@ -145,12 +148,10 @@ def _candidates(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cap):
                 c = cyy * ncx + cxx
                 for m in range(cstart[c], cstart[c + 1]):
                     j = order[m]
-                    if j == i:
+                    if j == i or (i >= nfluid and j >= nfluid):
                         continue
                     rx, ry = _min_image(xi - x[j], yi - y[j], px, py, periodic)
                     if rx * rx + ry * ry >= h2:
-                        continue
-                    if not _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
                         continue
                     if k < cap:
                         buf[i, k] = j
@@ -160,18 +161,41 @@ def _candidates(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cap):
 
 
 @nb.njit(cache=True, parallel=True)
-def _compact(x, y, lo, hi, periodic, h, cnt, buf, start, jj, rxa, rya, ra, wa, gxa, gya):
-    """Fill the CSR arrays (r_ij, |r_ij|, W_ij, grad_i W_ij) from the candidate buffers."""
+def _count(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cnt, buf, start):
+    """CSR offsets: candidates within h and visible, per particle."""
     n = x.size
     px = hi[0] - lo[0]
     py = hi[1] - lo[1]
+    h2 = h * h
     for i in nb.prange(n):
-        s0 = start[i]
-        for k in range(cnt[i]):
-            j = buf[i, k]
+        k = 0
+        for m in range(cnt[i]):
+            j = buf[i, m]
             rx, ry = _min_image(x[i] - x[j], y[i] - y[j], px, py, periodic)
-            r = math.sqrt(rx * rx + ry * ry)
-            q = s0 + k
+            if rx * rx + ry * ry < h2 and _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
+                k += 1
+        start[i + 1] = k
+    for i in range(n):
+        start[i + 1] += start[i]
+
+
+@nb.njit(cache=True, parallel=True)
+def _fill(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cnt, buf, start,
+          jj, rxa, rya, ra, wa, gxa, gya):
+    """CSR arrays: r_ij, |r_ij|, W_ij and grad_i W_ij of the accepted candidates."""
+    n = x.size
+    px = hi[0] - lo[0]
+    py = hi[1] - lo[1]
+    h2 = h * h
+    for i in nb.prange(n):
+        q = start[i]
+        for m in range(cnt[i]):
+            j = buf[i, m]
+            rx, ry = _min_image(x[i] - x[j], y[i] - y[j], px, py, periodic)
+            r2 = rx * rx + ry * ry
+            if r2 >= h2 or not _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
+                continue
+            r = math.sqrt(r2)
             jj[q] = j
             rxa[q] = rx
             rya[q] = ry
@@ -184,11 +208,87 @@ def _compact(x, y, lo, hi, periodic, h, cnt, buf, start, jj, rxa, rya, ra, wa, g
             else:  # coincident particles: no direction, no force
                 gxa[q] = 0.0
                 gya[q] = 0.0
+            q += 1
+
+
+@nb.njit(cache=True)
+def _max_displacement(x, y, xr, yr, lo, hi, periodic):
+    px = hi[0] - lo[0]
+    py = hi[1] - lo[1]
+    d2 = 0.0
+    for i in range(x.size):
+        rx, ry = _min_image(x[i] - xr[i], y[i] - yr[i], px, py, periodic)
+        d2 = max(d2, rx * rx + ry * ry)
+    return math.sqrt(d2)
+
+
+class NeighbourSearch:
+    """Neighbour lists for a sequence of steps, with an optional Verlet skin.
+
+    Candidates within h + skin are searched again only when some particle has
+    moved more than skin / 2 since the last search (so no pair within h can be
+    missed); every step filters them to the support radius and the visibility
+    rule.  skin = 0 searches every step.
+    """
+
+    def __init__(self, h, lo, hi, periodic=(False, False), nfluid=None, skin=0.0, tol=None):
+        self.h = float(h)
+        self.skin = float(skin)
+        self.lo = np.asarray(lo, np.float64)
+        self.hi = np.asarray(hi, np.float64)
+        self.per = np.array(periodic, np.bool_)
+        if np.any(self.per & ((self.hi - self.lo) < 3.0 * (self.h + self.skin))):
+            raise ValueError("a periodic axis must be at least three support radii long")
+        self.nfluid = nfluid
+        self.tol = 0.2 * self.h if tol is None else float(tol)
+        self.cap = 40
+        self.searches = 0
+        self._ref = None
+        self._store = None
+
+    def _search(self, x, y, nfluid):
+        hs = self.h + self.skin
+        while True:
+            cnt, buf = _candidates(x, y, nfluid, self.lo, self.hi, self.per, hs, self.cap)
+            kmax = int(cnt.max()) if x.size else 0
+            if kmax <= self.cap:
+                break
+            self.cap = int(1.5 * kmax) + 1  # crowded particles: widen the buffer, redo
+        self._cand = (cnt, buf)
+        self._ref = (x.copy(), y.copy())
+        self.searches += 1
+
+    def update(self, x, y, bnx=None, bny=None, bdepth=None):
+        """Neighbour list for the current positions (fluid first, then boundary)."""
+        x = np.ascontiguousarray(x, np.float64)
+        y = np.ascontiguousarray(y, np.float64)
+        n = x.size
+        nfluid = n if self.nfluid is None else self.nfluid
+        if bnx is None:
+            bnx = bny = bdepth = np.zeros(n - nfluid)
+        if (self._ref is None or self._ref[0].size != n or self.skin == 0.0
+                or 2.0 * _max_displacement(x, y, *self._ref, self.lo, self.hi, self.per)
+                > self.skin):
+            self._search(x, y, nfluid)
+        cnt, buf = self._cand
+        args = (x, y, nfluid, np.asarray(bnx, np.float64), np.asarray(bny, np.float64),
+                np.asarray(bdepth, np.float64), self.lo, self.hi, self.per, self.h, self.tol,
+                cnt, buf)
+        start = np.zeros(n + 1, np.int64)
+        _count(*args, start)
+        m = int(start[-1])
+        # reuse storage: fresh multi-MB arrays every step cost as much as the
+        # search itself (page faults on first touch)
+        if self._store is None or self._store[0].size < m:
+            cap = int(1.2 * m) + 16
+            self._store = (np.empty(cap, np.int64),) + tuple(np.empty(cap) for _ in range(6))
+        _fill(*args, start, *self._store)
+        return NeighbourList(start, *(a[:m] for a in self._store))
 
 
 def build(x, y, h, lo, hi, periodic=(False, False), nfluid=None,
-          bnx=None, bny=None, bdepth=None, tol=None, reuse=None):
-    """Build the neighbour list of all particles within support radius h.
+          bnx=None, bny=None, bdepth=None, tol=None):
+    """Neighbour list of all particles within support radius h (a single search).
 
     x, y      : positions (fluid first, then boundary particles)
     lo, hi    : domain corners; cells span it, particles outside are put in the
@@ -197,51 +297,5 @@ def build(x, y, h, lo, hi, periodic=(False, False), nfluid=None,
     nfluid    : number of fluid particles (default: all are fluid)
     bnx, bny, bdepth : wall normal and depth of each boundary particle
     tol       : visibility tolerance (default h / 5)
-    reuse     : a previous NeighbourList whose storage may be overwritten
     """
-    x = np.ascontiguousarray(x, np.float64)
-    y = np.ascontiguousarray(y, np.float64)
-    n = x.size
-    if nfluid is None:
-        nfluid = n
-    nb_ = n - nfluid
-    if bnx is None:
-        bnx = np.zeros(nb_)
-        bny = np.zeros(nb_)
-        bdepth = np.zeros(nb_)
-    if tol is None:
-        tol = 0.2 * h
-    lo = np.asarray(lo, np.float64)
-    hi = np.asarray(hi, np.float64)
-    per = np.array(periodic, np.bool_)
-    if np.any(per & ((hi - lo) < 3.0 * h)):
-        raise ValueError("a periodic axis must be at least three support radii long")
-    args = (np.asarray(bnx, np.float64), np.asarray(bny, np.float64),
-            np.asarray(bdepth, np.float64), lo, hi, per, float(h), float(tol))
-    cap = _CAP[0]
-    while True:
-        cnt, buf = _candidates(x, y, nfluid, *args, cap)
-        kmax = int(cnt.max()) if n else 0
-        if kmax <= cap:
-            break
-        cap = _CAP[0] = int(1.5 * kmax) + 1  # crowded particles: widen the buffer, redo
-    start = np.zeros(n + 1, np.int64)
-    np.cumsum(cnt, out=start[1:])
-    m = int(start[-1])
-    # reuse the previous step's arrays: fresh multi-MB allocations each step cost
-    # as much as the search itself (page faults on first touch)
-    arrays = _workspace(reuse, m)
-    _compact(x, y, lo, hi, per, float(h), cnt, buf, start, *arrays)
-    nl = NeighbourList(start, *(a[:m] for a in arrays))
-    nl._store = arrays
-    return nl
-
-
-_CAP = [40]  # neighbour buffer width; grows on demand and stays grown
-
-
-def _workspace(reuse, m):
-    if reuse is not None and reuse._store is not None and reuse._store[0].size >= m:
-        return reuse._store
-    m = int(1.2 * m) + 16
-    return (np.empty(m, np.int64),) + tuple(np.empty(m) for _ in range(6))
+    return NeighbourSearch(h, lo, hi, periodic, nfluid, 0.0, tol).update(x, y, bnx, bny, bdepth)

@@ -42,6 +42,7 @@ class SolverOptions:
     max_density_error: float = 0.05    # watchdog threshold on |rho/rho0 - 1|
     reorder_every: int = 50            # steps between cell re-orderings of the fluid
     corrected: bool = True             # False: uncorrected operators (for comparison)
+    skin: float = 0.2                  # Verlet skin / h: search only every few steps
 
     def validate(self):
         if self.scheme not in schemes.SCHEMES:
@@ -88,24 +89,29 @@ def _watch(nf, x, y, u, v, rho, p, rho0, tol, lo, hi, periodic):
 
 
 @nb.njit(cache=True)
-def _crossed_wall(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, limit):
-    """First fluid particle lying behind the surface of its nearest wall-row particle.
+def _crossed_wall(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, near, limit):
+    """First fluid particle that lies behind every wall surface around it.
 
-    height = (r_f - r_b) . n_b for the nearest visible boundary particle of depth 0;
-    a height below -limit means the particle has crossed that wall.
+    Over the visible wall-row particles (depth 0) in the support of fluid
+    particle f, height = (r_f - r_b) . n_b; f has crossed a wall if it is within
+    ``near`` (= dx) of one of them and the largest height is below -limit.
+    Taking the largest keeps fluid beside a convex corner (behind the plane of
+    one face, in front of the other) from counting as a crossing; a particle that
+    has gone through a wall by less than the visibility tolerance is always
+    within dx of some wall particle.
     """
     for i in range(nf):
-        best = 1e300
-        height = 0.0
+        best = -1e300
+        close = False
         for k in range(start[i], start[i + 1]):
             j = nbr[k]
             if j < nf:
                 continue
             b = j - nf
-            if bdepth[b] == 0.0 and r[k] < best:
-                best = r[k]
-                height = rx[k] * bnx[b] + ry[k] * bny[b]
-        if height < -limit:
+            if bdepth[b] == 0.0:
+                close = close or r[k] < near
+                best = max(best, rx[k] * bnx[b] + ry[k] * bny[b])
+        if close and best < -limit:
             return i
     return -1
 
@@ -141,7 +147,9 @@ class Simulation:
         # boundary reference data (constant) and its body index
         self._bref = [(b.boundary.x, b.boundary.y, b.boundary.nx, b.boundary.ny) for b in sc.bodies]
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
-        self._nl = None  # last neighbour list (its storage is reused)
+        self._nl = None  # last neighbour list
+        self.search = neighbours.NeighbourSearch(sc.h, sc.lo, sc.hi, sc.periodic, nf,
+                                                 skin=self.opt.skin * sc.h)
         self.t = 0.0
         self.nstep = 0
         self.dt = 0.0
@@ -205,8 +213,7 @@ class Simulation:
         ctx.bu, ctx.bv, ctx.bgax, ctx.bgay = bu, bv, gax, gay
         ctx.bnx, ctx.bny, ctx.bomega, ctx.bdepth = bnx, bny, bom, self.bdepth
         self._bn = (bnx, bny)
-        ctx.nl = nl = neighbours.build(s.x, s.y, self.h, self.lo, self.hi, self.periodic,
-                                       nf, bnx, bny, self.bdepth, reuse=self._nl)
+        ctx.nl = nl = self.search.update(s.x, s.y, bnx, bny, self.bdepth)
         self._nl = nl
         V = s.m / s.rho
         V[nf:] = s.m[nf:] / self.scene.rho0
@@ -310,7 +317,7 @@ class Simulation:
             # particle moves far less than dx per step
             nl = self._nl
             i = _crossed_wall(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, self._bn[0], self._bn[1],
-                              self.bdepth, 0.25 * self.scene.dx)
+                              self.bdepth, self.scene.dx, 0.25 * self.scene.dx)
             code = 4 if i >= 0 else 0
         if code:
             what = {1: "non-finite value (NaN or inf)",

@@ -1,0 +1,362 @@
+"""Tests of the Snakemake workflow, its configuration schema and its scripts.
+
+The solver itself is not needed except by `test_quick_pipeline`, which is
+skipped until `sphsolver.mixer_case` exists.
+"""
+
+import importlib.util
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPTS = ROOT / "workflow" / "scripts"
+HAVE_SNAKEMAKE = importlib.util.find_spec("snakemake") is not None
+needs_snakemake = pytest.mark.skipif(not HAVE_SNAKEMAKE, reason="snakemake not installed")
+
+
+def _env():
+    """Environment for subprocesses: this interpreter's bin directory first."""
+    env = dict(os.environ)
+    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
+    env.setdefault("MPLBACKEND", "Agg")
+    return env
+
+
+def snakemake(*args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=ROOT, env=_env(),
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def load_script(name):
+    spec = importlib.util.spec_from_file_location(name, SCRIPTS / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+# --------------------------------------------------------------------------- workflow
+@needs_snakemake
+def test_snakemake_lint_is_clean():
+    r = snakemake("--lint")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert "Lints for" not in out, out
+
+
+@needs_snakemake
+def test_misspelt_config_key_is_rejected(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("partcles: 800\n")
+    r = snakemake("-n", "--configfile", str(bad))
+    out = r.stdout + r.stderr
+    assert r.returncode != 0, out
+    assert "partcles" in out, out
+
+
+@needs_snakemake
+def test_config_value_out_of_range_is_rejected(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("geometries: [circular, square]\n")
+    r = snakemake("-n", "--configfile", str(bad))
+    out = r.stdout + r.stderr
+    assert r.returncode != 0, out
+    assert "square" in out, out
+
+
+@needs_snakemake
+def test_dry_run_plans_one_job_per_case():
+    r = snakemake("-n", "-p", "--configfile", "config/quick.yaml",
+                  "--config", "results_dir=/tmp/never-written")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert out.count("workflow/scripts/run_case.py") == 4, out  # 2 geometries x 2 rotations x 1 Re
+    assert "--particles 800" in out and "--revolutions 0.5" in out
+
+
+@needs_snakemake
+def test_sweep_axes_enter_case_names_only_when_swept(tmp_path):
+    cfg = tmp_path / "sweep.yaml"
+    cfg.write_text("re: [3.94]\nresolutions: [3100, 6200]\nschemes: [recoupled]\n")
+    r = snakemake("-n", "-p", "--configfile", str(cfg), "--config", "results_dir=/tmp/never-written")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert "circular-co-re3.94-n3100.nc" in out and "twin-counter-re3.94-n6200.nc" in out
+    assert "recoupled.nc" not in out
+
+
+# --------------------------------------------------------------------------- run_case.py
+GOOD = ["--geometry", "twin", "--rotation", "co", "--re", "3.94"]
+
+
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["--geometry", "twin", "--rotation", "co", "--re", "-1"], "--re"),
+        (["--geometry", "square", "--rotation", "co", "--re", "3.94"], "--geometry"),
+        (GOOD + ["--particles", "100"], "--particles"),
+        (GOOD + ["--beta-t", "2.5"], "--beta-t"),
+        (GOOD + ["--shifting", "-0.1"], "--shifting"),
+        (GOOD + ["--revolutions", "2", "--snapshots", "0,1,4"], "--snapshots"),
+        (GOOD + ["--scheme", "implicit"], "--scheme"),
+    ],
+)
+def test_run_case_rejects_bad_values(tmp_path, args, option):
+    output = tmp_path / "out" / "case.nc"
+    r = subprocess.run([sys.executable, str(SCRIPTS / "run_case.py"), *args, "--output", str(output)],
+                       cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2, r.stderr
+    assert option in r.stderr
+    assert "allowed" in r.stderr or "choose from" in r.stderr
+    assert not output.exists() and not output.parent.exists()
+
+
+def test_run_case_validation_function():
+    rc = load_script("run_case")
+    args = rc.build_parser().parse_args(GOOD + ["--output", "x.nc"])
+    assert rc.validate_args(args) == []
+    assert args.particles == 6200 and args.revolutions == 15 and args.sc == 1000
+    assert args.beta_t == 0.25 and args.shifting == 0.05 and args.samples_per_revolution == 20
+    args.re, args.particles, args.output = -1.0, 10, Path("x.txt")
+    errors = rc.validate_args(args)
+    assert any("--re" in e for e in errors)
+    assert any("--particles" in e and "200" in e for e in errors)
+    assert any("--output" in e and ".nc" in e for e in errors)
+    parsed = rc.parse_args(GOOD + ["--output", "x.nc", "--snapshots", "4,0,1,1"])
+    assert parsed.snapshots == (0.0, 1.0, 4.0)
+    assert rc.parse_args(GOOD + ["--output", "x.nc"]).snapshots == (0, 1, 2, 4, 8, 15)
+    assert rc.parse_args(GOOD + ["--output", "x.nc", "--revolutions", "3"]).snapshots == (0, 1, 2, 3)
+
+
+def test_run_case_help_documents_every_option():
+    rc = load_script("run_case")
+    text = rc.build_parser().format_help()
+    for option in ["--geometry", "--rotation", "--re", "--sc", "--particles", "--revolutions",
+                   "--scheme", "--beta-t", "--shifting", "--scene", "--samples-per-revolution",
+                   "--snapshots", "--checkpoint-minutes", "--resume", "--vtk",
+                   "--conservative-diffusion", "--threads", "--output"]:
+        assert option in text
+    for action in rc.build_parser()._actions:
+        assert action.help, action.option_strings
+
+
+# --------------------------------------------------------------------------- aggregate.py
+GEOMETRIES = ("circular", "twin")
+ROTATIONS = ("co", "counter")
+RES = (3.94, 5.91, 7.88)
+
+
+def decay_rate(geometry, rotation, re_value):
+    """A distinct, known decay rate per case for the synthetic D(rev) = exp(-k rev)."""
+    base = {("circular", "co"): 0.05, ("circular", "counter"): 0.08,
+            ("twin", "counter"): 0.11, ("twin", "co"): 0.13}[(geometry, rotation)]
+    return base * (1.0 + 0.1 * RES.index(re_value))
+
+
+def synthetic_revolutions(revolutions, step=0.07):
+    # 15 is not on this grid, so the aggregate must interpolate.
+    rev = np.arange(0.0, revolutions, step)
+    return np.append(rev, revolutions)
+
+
+def write_synthetic_case(path, geometry, rotation, re_value, revolutions=15.0, wall=100.0):
+    import xarray as xr
+
+    rev = synthetic_revolutions(revolutions)
+    omega = 2 * re_value * 1e-6 / 0.00035**2
+    t = rev * 2 * np.pi / omega
+    D = np.exp(-decay_rate(geometry, rotation, re_value) * rev)
+
+    # Particles on a lattice in a disc, without a slot where a blade would be.
+    g = np.linspace(-1, 1, 24)
+    X, Y = np.meshgrid(g, g)
+    keep = (X**2 + Y**2 < 1) & ~((np.abs(Y) < 0.1) & (np.abs(X + 0.4) < 0.35))
+    x0, y0 = X[keep] * 4.2e-4, Y[keep] * 4.2e-4
+    n = x0.size
+    snaps = np.array([0.0, 1.0, 2.0, 4.0, 8.0, 15.0])
+    snaps = snaps[snaps <= revolutions]
+    S = snaps.size
+    ang = np.array([0.3 * s for s in snaps])[:, None]
+    sx = x0 * np.cos(ang) - y0 * np.sin(ang)
+    sy = x0 * np.sin(ang) + y0 * np.cos(ang)
+    half = (y0 > 0).astype(np.int8)
+    C = np.clip(0.5 + (half - 0.5) * np.exp(-0.2 * snaps)[:, None], 0, 1)
+    ds = xr.Dataset(
+        {
+            "mixing_index": ("time", D),
+            "kinetic_energy": ("time", np.ones_like(D)),
+            "max_density_error": ("time", np.full_like(D, 1e-3)),
+            "total_concentration": ("time", np.full_like(D, 0.5 * n)),
+            "dt": ("time", np.full_like(D, 1e-5)),
+            "snap_x": (("snapshot", "particle"), sx),
+            "snap_y": (("snapshot", "particle"), sy),
+            "snap_u": (("snapshot", "particle"), -omega * sy),
+            "snap_v": (("snapshot", "particle"), omega * sx),
+            "snap_p": (("snapshot", "particle"), np.zeros((S, n))),
+            "snap_C": (("snapshot", "particle"), C),
+            # The initial half is constant: accept it with and without the snapshot dim.
+            "snap_half": (("snapshot", "particle"), np.broadcast_to(half, (S, n)).copy())
+            if geometry == "circular" else ("particle", half),
+        },
+        coords={"time": t, "revolution": ("time", rev), "snapshot_revolution": ("snapshot", snaps)},
+        attrs=dict(geometry=geometry, rotation=rotation, re=re_value, sc=1000.0, particles=6200,
+                   scheme="recoupled", beta_t=0.25, shifting=0.05, revolutions=revolutions,
+                   omega=omega, L=0.00035, sphsolver_version="0.1.0", n_fluid_particles=n,
+                   n_total_particles=n + 100, steps=1000, wall_time_s=wall),
+    )
+    ds.to_netcdf(path)
+    return rev, D
+
+
+def make_synthetic_study(tmp_path, short=None):
+    """12 cases; `short` = (geometry, rotation, re, revolutions) for one shorter case."""
+    cases_dir = tmp_path / "cases"
+    cases_dir.mkdir()
+    series, files = {}, []
+    for g in GEOMETRIES:
+        for r in ROTATIONS:
+            for re_value in RES:
+                revs = 15.0
+                if short is not None and short[:3] == (g, r, re_value):
+                    revs = short[3]
+                name = f"{g}-{r}-re{re_value:g}"
+                path = cases_dir / f"{name}.nc"
+                series[name] = write_synthetic_case(path, g, r, re_value, revolutions=revs,
+                                                    wall=10.0 * (len(files) + 1))
+                files.append(path)
+    return files, series
+
+
+PAPER = {
+    ("circular", "counter"): {7.88: 37.04, 5.91: 35.24, 3.94: 34.96},
+    ("twin", "counter"): {7.88: 53.28, 5.91: 56.29, 3.94: 60.0},
+    ("twin", "co"): {7.88: 65.18, 5.91: 62.3, 3.94: 65.63},
+}
+
+
+def run_aggregate(tmp_path, files, figures=True):
+    out = tmp_path / "out"
+    argv = ["--cases", *map(str, files), "--table-csv", str(out / "table.csv"),
+            "--table-md", str(out / "table.md")]
+    if figures:
+        argv += ["--figures", str(out / "figures")]
+    r = subprocess.run([sys.executable, str(SCRIPTS / "aggregate.py"), *argv], cwd=ROOT,
+                       env=_env(), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return out, pd.read_csv(out / "table.csv", keep_default_na=True)
+
+
+def test_aggregate_eps_matches_formula(tmp_path):
+    files, series = make_synthetic_study(tmp_path)
+    out, table = run_aggregate(tmp_path, files)
+
+    expected_columns = {"case", "geometry", "rotation", "re", "at_revolution", "mixing_index",
+                        "mixing_index_ref", "eps", "eps_percent", "eps_paper_percent",
+                        "diff_percent", "wall_time_s", "note"}
+    assert expected_columns <= set(table.columns)
+    assert len(table) == 12
+
+    def D15(name):
+        rev, D = series[name]
+        return float(np.interp(15.0, rev, D))
+
+    for row in table.itertuples():
+        name = f"{row.geometry}-{row.rotation}-re{row.re:g}"
+        ref = f"circular-co-re{row.re:g}"
+        d, d_ref = D15(name), D15(ref)
+        eps = (d_ref - d) / d_ref
+        assert row.at_revolution == 15.0
+        assert abs(row.mixing_index - d) <= 1e-12
+        assert abs(row.mixing_index_ref - d_ref) <= 1e-12
+        assert abs(row.eps - eps) <= 1e-12
+        # and the closed form of the synthetic series, D = exp(-k rev)
+        k, k_ref = (decay_rate(row.geometry, row.rotation, row.re),
+                    decay_rate("circular", "co", row.re))
+        assert abs(d - math.exp(-15 * k)) < 1e-3 * math.exp(-15 * k)
+        assert abs(row.eps_percent - 100 * eps) <= 1e-10
+        paper = PAPER.get((row.geometry, row.rotation), {}).get(round(row.re, 2))
+        if paper is None:
+            assert row.eps == 0.0 and math.isnan(row.eps_paper_percent)
+        else:
+            assert row.eps_paper_percent == paper
+            assert abs(row.diff_percent - (100 * eps - paper)) <= 1e-10
+
+    md = (out / "table.md").read_text()
+    assert md.count("\n| ") == 1 + 12  # header + 12 rows
+    assert "sphsolver" in md and f"{sum(10.0 * i for i in range(1, 13)):.1f} s" in md
+
+    figs = {p.name for p in (out / "figures").glob("*.png")}
+    assert "mixing_index_vs_revolution.png" in figs and "fig10_twin_co.png" in figs
+    assert "snapshots_twin-co-re3.94.png" in figs
+    assert "contours_circular-counter-re7.88.png" in figs
+    assert len(figs) == 2 + 2 * 12
+
+
+def test_aggregate_short_case_uses_last_revolution(tmp_path):
+    files, series = make_synthetic_study(tmp_path, short=("twin", "counter", 5.91, 9.5))
+    _, table = run_aggregate(tmp_path, files, figures=False)
+    row = table[table.case == "twin-counter-re5.91"].iloc[0]
+    assert row.at_revolution == 9.5
+    assert "9.5" in row.note
+    rev, D = series["twin-counter-re5.91"]
+    rev_ref, D_ref = series["circular-co-re5.91"]
+    d, d_ref = D[-1], float(np.interp(9.5, rev_ref, D_ref))
+    assert abs(row.mixing_index - d) <= 1e-12
+    assert abs(row.eps - (d_ref - d) / d_ref) <= 1e-12
+    others = table[table.case != "twin-counter-re5.91"]
+    assert (others.at_revolution == 15.0).all()
+
+
+# --------------------------------------------------------------------------- pipeline
+def _solver_available():
+    """Can run_case.py reach the solver entry point and the mixer scene?
+
+    Checked in a subprocess with src/ on the path, as run_case.py finds the
+    package there when it is not installed.  mixer_case imports the scene
+    lazily, so both modules are checked.
+    """
+    env = _env()
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [env.get("PYTHONPATH"), str(ROOT / "src")]))
+    r = subprocess.run([sys.executable, "-c", "import sphsolver.mixer_case, sphsolver.scenes.mixer"],
+                       cwd=ROOT, env=env, capture_output=True, timeout=120)
+    return r.returncode == 0
+
+
+@pytest.mark.slow
+@needs_snakemake
+@pytest.mark.skipif(not _solver_available(), reason="solver not available")
+def test_quick_pipeline(tmp_path):
+    results, logs = tmp_path / "results", tmp_path / "logs"
+    r = snakemake("--cores", "2", "--configfile", "config/quick.yaml",
+                  "--config", f"results_dir={results}", f"logs_dir={logs}", timeout=900)
+    assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-4000:]
+
+    cases = sorted((results / "cases").glob("*.nc"))
+    assert [p.stem for p in cases] == ["circular-co-re7.88", "circular-counter-re7.88",
+                                      "twin-co-re7.88", "twin-counter-re7.88"]
+    import xarray as xr
+
+    for path in cases:
+        with xr.open_dataset(path) as ds:
+            D = ds["mixing_index"].values
+            rev = ds["revolution"].values
+            # Two equal halves with C = 1 and 0 start at D = 1 (eq. 43); stirring
+            # and diffusion can only lower it.
+            assert abs(D[0] - 1.0) < 0.05
+            assert np.all(np.isfinite(D)) and D[-1] <= D[0] + 1e-9
+            assert abs(rev[-1] - 0.5) < 1e-6
+            assert list(ds["snapshot_revolution"].values) == [0.0, 0.25, 0.5]
+    table = pd.read_csv(results / "table.csv")
+    assert len(table) == 4 and (table.at_revolution == 0.5).all()
+    ref = table[(table.geometry == "circular") & (table.rotation == "co")]
+    assert (ref.eps == 0).all()
+    assert (results / "table.md").is_file()
+    assert len(list((results / "figures").glob("*.png"))) == 2 + 2 * 4
+    assert len(list((results / "benchmarks" / "cases").glob("*.tsv"))) == 4
+    assert len(list((logs / "cases").glob("*.log"))) == 4
