@@ -20,6 +20,15 @@ from .simulation import Simulation, SimulationDiverged, SolverOptions
 
 log = logging.getLogger("sphsolver.mixer")
 
+# The blades reach full speed over the first quarter revolution (smooth ramp):
+# an impulsive start in a weakly compressible fluid sends a pressure shock of
+# relative size ~Mach through the chamber.
+SPIN_UP_REVOLUTIONS = 0.25
+# In the narrow blade-tip/wall gap the viscous pressure at Re ~ 4 reaches
+# ~6 rho U^2, i.e. |rho/rho0 - 1| ~ 6 % at Mach 0.1 (measured: 5-7 % after
+# spin-up at 6,200 particles), so the mixer watchdog allows 10 %.
+MAX_DENSITY_ERROR = 0.10
+
 SERIES = {
     "mixing_index": ("1", "mixing index D_l (paper eq. 43)"),
     "kinetic_energy": ("J m-1", "kinetic energy of the fluid per unit depth"),
@@ -97,7 +106,8 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
              scheme="recoupled", beta_t=0.25, shifting=0.05, scene=None,
              samples_per_revolution=20, snapshots=(0, 1, 2, 4, 8, 15), checkpoint_minutes=5.0,
              resume=False, vtk=None, conservative_diffusion=False, threads=None,
-             progress_percent=5.0):
+             progress_percent=5.0, spin_up_revolutions=SPIN_UP_REVOLUTIONS,
+             max_density_error=MAX_DENSITY_ERROR):
     """Run one mixer case and write ``output`` (NetCDF).  Returns the Dataset.
 
     On divergence the series recorded so far go to ``<output stem>.partial.nc``
@@ -108,9 +118,10 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
         import numba
         numba.set_num_threads(int(threads))
     scn = build_mixer(geometry=geometry, rotation=rotation, re=re, sc=sc, particles=particles,
-                      revolutions=revolutions, scene_file=scene)
+                      revolutions=revolutions, scene_file=scene, spin_up_rev=spin_up_revolutions)
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
-                         conservative_diffusion=conservative_diffusion)
+                         conservative_diffusion=conservative_diffusion,
+                         max_density_error=max_density_error)
     sim = Simulation(scn, opts)
     omega = abs(float(scn.params["omega"]))
     t_rev = 2 * math.pi / omega
@@ -123,6 +134,8 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
                   beta_t=float(beta_t), shifting=float(shifting),
                   conservative_diffusion=bool(conservative_diffusion),
                   samples_per_revolution=int(samples_per_revolution),
+                  spin_up_revolutions=float(spin_up_revolutions),
+                  max_density_error=float(max_density_error),
                   scene_file=scene or "", omega=omega, t_revolution=t_rev)
     params.update({"scene_" + k: v for k, v in scn.params.items() if k not in params})
     rec = _Recorder(len(snap_revs), scn.n_fluid)
