@@ -16,8 +16,11 @@ the standard scheme.  In both: r^{n+1} = r^n + dt V^{n+1} (26) and
 C^{n+1} = C^n + dt alpha lap C^n (17, 27).
 
 Each function takes the Simulation's step context ``ctx`` (neighbour list,
-volumes, B, B^ already computed for the current positions) and returns the
-new fluid velocity, density, pressure and the gradients that shifting needs.
+volumes, B, B^ already computed for the current positions), the state and
+``extra``: scalar fields (rows, boundary values filled) whose gradient and
+Laplacian the step should compute in the same passes (the concentration).  It
+returns the new fluid velocity, density and pressure, the gradients that
+shifting needs, and the extra fields' gradients and Laplacians.
 """
 
 import numpy as np
@@ -61,12 +64,12 @@ def _viscous_update(ctx, s, dt, lap_u, lap_v):
     return us, vs
 
 
-def step_recoupled(ctx, s, dt):
+def step_recoupled(ctx, s, dt, extra=()):
     """Paper eqs. 18-27.  s: state arrays (u, v, p, rho over all particles)."""
     nf = ctx.nf
     _boundary_velocity(ctx, s.u, s.v)
     _boundary_pressure(ctx, s.p, s.rho)
-    fields = np.stack((s.u, s.v, s.p))
+    fields = np.stack((s.u, s.v, s.p, *extra))
     grads = _grad(ctx, fields)
     laps = _lap(ctx, fields, grads)
     us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1])
@@ -78,19 +81,19 @@ def step_recoupled(ctx, s, dt):
     div_star = _divergence(ctx, ufull, vfull)
     rho_n = s.rho[:nf]
     rho_new = rho_n / (1.0 + dt * (div_star - dt * laps[2] / rho_n))
-    return _pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
+    return _pressure_correction(ctx, s, dt, us, vs, rho_new, grads) + (grads[3:], laps[3:])
 
 
-def step_standard(ctx, s, dt):
+def step_standard(ctx, s, dt, extra=()):
     """Paper eqs. 14-17."""
     _boundary_velocity(ctx, s.u, s.v)
-    fields = np.stack((s.u, s.v))
+    fields = np.stack((s.u, s.v, *extra))
     grads = _grad(ctx, fields)
     laps = _lap(ctx, fields, grads)
     div = _divergence(ctx, s.u, s.v)
     us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1])
     rho_new = s.rho[:ctx.nf] * (1.0 - dt * div)
-    return _pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
+    return _pressure_correction(ctx, s, dt, us, vs, rho_new, grads) + (grads[2:], laps[2:])
 
 
 def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads):

@@ -15,6 +15,7 @@ import numpy as np
 from . import neighbours
 from . import operators as op
 from . import schemes
+from .boundaries import boundary_scalar
 from .shifting import shift_vector, taylor_correct
 
 H_OVER_DX = 2.5  # support radius / spacing: ~19 neighbours (see README)
@@ -230,19 +231,15 @@ class Simulation:
         ctx.g, ctx.nu, ctx.c0, ctx.rho0, ctx.p0 = self.g, sc.nu, sc.c0, sc.rho0, sc.p0
         return ctx
 
-    def _concentration_rate(self, ctx):
-        """alpha lap C^n (eq. 27) with insulated walls; returns (rate, grad C)."""
+    def _concentration_boundary(self, ctx):
+        """Wall and ghost C from the fluid: insulated walls, dC/dn = 0 (eq. 35)."""
+        nl = ctx.nl
+        boundary_scalar(self.nf, self.nb, nl.start, nl.j, nl.w, self.s.C)
+
+    def _conservative_lap_C(self, ctx):
         s, nf, nl = self.s, self.nf, ctx.nl
-        from .boundaries import boundary_scalar
-        boundary_scalar(nf, self.nb, nl.start, nl.j, nl.w, s.C)
-        gC = op.gradient(nf, nl.start, nl.j, nl.gx, nl.gy, ctx.V, ctx.B, s.C[None, :])
-        if self.opt.conservative_diffusion:
-            lap = op.laplacian_conservative(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx,
-                                            nl.gy, s.m, s.rho, s.C[None, :])[0]
-        else:
-            lap = op.laplacian(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V,
-                               ctx.Bh, s.C[None, :], gC)[0]
-        return self.scene.alpha * lap, gC[0]
+        return op.laplacian_conservative(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx,
+                                         nl.gy, s.m, s.rho, s.C[None, :])[0]
 
     def step(self, dt=None):
         """Advance one step; dt defaults to the adaptive step of eq. 28."""
@@ -252,11 +249,18 @@ class Simulation:
         ctx = self._context()
         if dt is None:
             dt = self.stable_dt()
-        conc = self._concentration_rate(ctx) if s.C is not None else None
-        u, v, rho, p, gu, gv, gp = self.step_fn(ctx, s, dt)
+        # the concentration's gradient and Laplacian (eq. 27) ride along in the
+        # scheme's operator passes; the conservative form needs no gradient
+        fused = s.C is not None and not self.opt.conservative_diffusion
+        if s.C is not None:
+            self._concentration_boundary(ctx)
+            lapC = None if fused else self._conservative_lap_C(ctx)
+        u, v, rho, p, gu, gv, gp, gx_, lx_ = self.step_fn(ctx, s, dt, (s.C,) if fused else ())
         s.u[:nf], s.v[:nf], s.rho[:nf], s.p[:nf] = u, v, rho, p
-        if conc is not None:
-            s.C[:nf] += dt * conc[0]
+        if fused:
+            gC, lapC = gx_[0], lx_[0]
+        if s.C is not None:
+            s.C[:nf] += dt * (sc.alpha * lapC)
         s.x[:nf] += dt * u
         s.y[:nf] += dt * v
         if self.opt.shifting > 0.0:
@@ -269,8 +273,8 @@ class Simulation:
             p_old = s.p[:nf].copy()
             taylor_correct(s.p[:nf], gp, dr)
             s.rho[:nf] += (s.p[:nf] - p_old) / sc.c0 ** 2
-            if conc is not None and not self.opt.conservative_diffusion:
-                taylor_correct(s.C[:nf], conc[1], dr)
+            if fused:
+                taylor_correct(s.C[:nf], gC, dr)
         self._wrap()
         self.t += dt
         self.nstep += 1
