@@ -27,3 +27,4 @@ rule all:
 
 include: "workflow/rules/cases.smk"
 include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/studies.smk"

@@ -120,6 +120,12 @@ properties:
     uniqueItems: true
     default: []
 
+  stability_steps:
+    description: Step budget of each run of the stability matrix.
+    type: integer
+    minimum: 10
+    default: 1500
+
   table_revolution:
     description: Revolution at which the table reports mixing index and improvement.
     type: number
