@@ -237,8 +237,12 @@ class NeighbourSearch:
         self.lo = np.asarray(lo, np.float64)
         self.hi = np.asarray(hi, np.float64)
         self.per = np.array(periodic, np.bool_)
-        if np.any(self.per & ((self.hi - self.lo) < 3.0 * (self.h + self.skin))):
-            raise ValueError("a periodic axis must be at least three support radii long")
+        # three cells at least along a periodic axis, or the -1/0/+1 cell
+        # neighbours would repeat and list pairs twice
+        ncell = np.floor((self.hi - self.lo) / (self.h + self.skin))
+        if np.any(self.per & (ncell < 3)):
+            raise ValueError("a periodic axis must be at least three support radii "
+                             "(plus the Verlet skin) long")
         self.nfluid = nfluid
         self.tol = 0.2 * self.h if tol is None else float(tol)
         self.cap = 40

@@ -8,11 +8,13 @@ as in the paper - they differ only in how the pressure is computed.
     V^{n+1}   = V^n + dt (g + nu lap V)^n - dt (grad p / rho)^{n+1}
 ``recoupled`` (eqs. 18-27, Fatehi & Manzari 2011):
     V*        = V^n + dt (g + nu lap V)^n                                  (20-21)
-    rho^{n+1} = rho^n / (1 + dt (<div V*> - dt <lap p / rho>^n))             (24)
+    rho^{n+1} = rho^n / (1 + dt (<div V*> - dt <lap p / rho + d_i u_j d_j u_i>^n))  (24)
     V^{n+1}   = V* - dt (grad p / rho)^{n+1}                                (25)
 The pressure-Laplacian term of eq. 24 (div(grad p / rho) ~ lap p / rho)
 re-couples pressure and velocity and damps the checkerboard pressure noise of
-the standard scheme.  In both: r^{n+1} = r^n + dt V^{n+1} (26) and
+the standard scheme.  The convective term d_i u_j d_j u_i is this project's
+addition (see step_recoupled); SolverOptions(convective_divergence=False)
+drops it, as printed in the paper.  In both: r^{n+1} = r^n + dt V^{n+1} (26) and
 C^{n+1} = C^n + dt alpha lap C^n (17, 27).
 
 Each function takes the Simulation's step context ``ctx`` (neighbour list,
@@ -80,7 +82,17 @@ def step_recoupled(ctx, s, dt, extra=()):
     _boundary_velocity(ctx, ufull, vfull)
     div_star = _divergence(ctx, ufull, vfull)
     rho_n = s.rho[:nf]
-    rho_new = rho_n / (1.0 + dt * (div_star - dt * laps[2] / rho_n))
+    # eq. 23 predicts div V^{n+1} on the old positions; along the particle paths
+    # D(div V)/Dt also holds -d_i u_j d_j u_i, which in steady flow balances
+    # lap p / rho (rigid rotation: both 2 omega^2).  Without it the density of a
+    # rotating fluid grows by 2 (omega dt)^2 every step (measured: +3 % mean
+    # density after 7 revolutions of the mixer).  ctx.convective = False gives
+    # eq. 24 exactly as printed.
+    pdiv = laps[2] / rho_n
+    if ctx.convective:
+        gu, gv = grads[0], grads[1]
+        pdiv = pdiv + (gu[:, 0] ** 2 + 2.0 * gu[:, 1] * gv[:, 0] + gv[:, 1] ** 2)
+    rho_new = rho_n / (1.0 + dt * (div_star - dt * pdiv))
     return _pressure_correction(ctx, s, dt, us, vs, rho_new, grads) + (grads[3:], laps[3:])
 
 

@@ -44,6 +44,8 @@ class SolverOptions:
     reorder_every: int = 50            # steps between cell re-orderings of the fluid
     corrected: bool = True             # False: uncorrected operators (for comparison)
     skin: float = 0.2                  # Verlet skin / h: search only every few steps
+    convective_divergence: bool = True  # recoupled: add d_i u_j d_j u_i to eq. 24
+    volume_constraint: bool = True     # hold sum m/rho at its initial value (closed domains)
 
     def validate(self):
         if self.scheme not in schemes.SCHEMES:
@@ -145,6 +147,7 @@ class Simulation:
             s.C = np.zeros(n)
             s.C[:nf] = sc.fluid_C
         self.ids = np.arange(nf)
+        self._volume0 = float(np.sum(s.m[:nf] / s.rho[:nf]))
         # boundary reference data (constant) and its body index
         self._bref = [(b.boundary.x, b.boundary.y, b.boundary.nx, b.boundary.ny) for b in sc.bodies]
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
@@ -229,6 +232,7 @@ class Simulation:
             ctx.Bh[:, 2] = 1.0
         sc = self.scene
         ctx.g, ctx.nu, ctx.c0, ctx.rho0, ctx.p0 = self.g, sc.nu, sc.c0, sc.rho0, sc.p0
+        ctx.convective = self.opt.convective_divergence
         return ctx
 
     def _concentration_boundary(self, ctx):
@@ -275,6 +279,8 @@ class Simulation:
             s.rho[:nf] += (s.p[:nf] - p_old) / sc.c0 ** 2
             if fused:
                 taylor_correct(s.C[:nf], gC, dr)
+        if self.opt.volume_constraint:
+            self._hold_volume()
         self._wrap()
         self.t += dt
         self.nstep += 1
@@ -290,6 +296,22 @@ class Simulation:
                 callback(self)
 
     # --------------------------------------------------------------- helpers
+    def _hold_volume(self):
+        """Rescale the fluid density so that sum m/rho keeps its initial value.
+
+        The corrected divergence (eq. 5) is consistent but not conservative, so
+        the density integrated by the continuity equation drifts from the one
+        the particle arrangement implies (measured in the mixer: +1.2 % mean
+        density per revolution for both schemes).  In a closed or periodic
+        domain with rigid bodies the fluid volume is constant, which fixes the
+        mean density; local density differences are left as they are.
+        """
+        s, nf = self.s, self.nf
+        f = float(np.sum(s.m[:nf] / s.rho[:nf])) / self._volume0
+        s.rho[:nf] *= f
+        sc = self.scene
+        s.p[:nf] = sc.p0 + sc.c0 ** 2 * (s.rho[:nf] - sc.rho0)
+
     def _wrap(self):
         s, nf = self.s, self.nf
         for ax, arr in ((0, s.x), (1, s.y)):
