@@ -24,8 +24,10 @@ revolutions: 15
 # Time-stepping scheme: "recoupled" (paper eqs. 18-27) or "standard" (eqs. 14-17).
 scheme: recoupled
 
-# Time-step factor beta_t in eq. 28 (0 < beta_t <= 2).
-beta_t: 0.25
+# Time-step factor beta_t in eq. 28 (0 < beta_t <= 2).  0.4 is stable for the
+# mixer (stability matrix in the README) and changes the mixing index at
+# revolution 2 by 0.6 % against 0.25, at 1.6x fewer steps.
+beta_t: 0.4
 
 # Particle-shifting coefficient eps of eqs. 29-34 (0 disables shifting).
 shifting: 0.05

@@ -60,7 +60,7 @@ properties:
     type: number
     exclusiveMinimum: 0
     maximum: 2
-    default: 0.25
+    default: 0.4
 
   shifting:
     description: Particle-shifting coefficient (0 disables shifting).
