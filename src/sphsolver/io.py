@@ -7,6 +7,7 @@ atomically: to a temporary file in the target folder, then renamed, so that an
 interrupted run never leaves a file that looks complete.
 """
 
+import contextlib
 import datetime as _dt
 import os
 import tempfile
@@ -57,37 +58,32 @@ def encoding_for(ds, compress=("particle",)):
     return enc
 
 
-def write_atomic(ds, path, compress=("particle",)):
-    """Write ds to path via a temporary file and os.replace."""
+@contextlib.contextmanager
+def _atomic(path, suffix):
+    """Yield a temporary path beside ``path``; rename it to ``path`` on success."""
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp_", suffix=".nc", dir=folder)
+    fd, tmp = tempfile.mkstemp(prefix=".tmp_", suffix=suffix, dir=folder)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, encoding=encoding_for(ds, compress))
+        yield tmp
         os.replace(tmp, path)
-    except BaseException:
+    finally:
         if os.path.exists(tmp):
             os.remove(tmp)
-        raise
+
+
+def write_atomic(ds, path, compress=("particle",)):
+    """Write ds to path via a temporary file and os.replace."""
+    with _atomic(path, ".nc") as tmp:
+        ds.to_netcdf(tmp, encoding=encoding_for(ds, compress))
 
 
 def save_npz_atomic(path, arrays):
     """Checkpoint: plain arrays in an .npz (never pickled objects), written atomically."""
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp_", suffix=".npz", dir=folder)
-    os.close(fd)
-    try:
-        with open(tmp, "wb") as f:
-            np.savez(f, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+    with _atomic(path, ".npz") as tmp, open(tmp, "wb") as f:
+        np.savez(f, **arrays)
 
 
 def load_npz(path):
