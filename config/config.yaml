@@ -60,7 +60,7 @@ shiftings: []     # e.g. [0.0, 0.05]
 table_revolution: 15
 
 # Step budget of each run of the stability matrix (`snakemake stability`).
-stability_steps: 1500
+stability_steps: 600
 # Where results (cases, table, figures, benchmarks) and logs are written.
 results_dir: results
 logs_dir: logs

@@ -124,7 +124,7 @@ properties:
     description: Step budget of each run of the stability matrix.
     type: integer
     minimum: 10
-    default: 1500
+    default: 600
 
   table_revolution:
     description: Revolution at which the table reports mixing index and improvement.

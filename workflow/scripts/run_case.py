@@ -70,7 +70,7 @@ def build_parser():
                      help="blade revolutions to simulate, > 0")
     num.add_argument("--scheme", choices=SCHEMES, default="recoupled",
                      help="time stepping: recoupled (paper eqs. 18-27) or standard WCSPH (eqs. 14-17)")
-    num.add_argument("--beta-t", type=float, default=0.25, metavar="BETA",
+    num.add_argument("--beta-t", type=float, default=0.4, metavar="BETA",
                      help="time-step factor beta_t of eq. 28, 0 < BETA <= 2")
     num.add_argument("--shifting", type=float, default=0.05, metavar="EPS",
                      help="particle-shifting coefficient of eqs. 29-34, >= 0 (0 disables shifting)")

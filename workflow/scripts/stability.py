@@ -4,13 +4,13 @@ Each run is the circular co-rotating mixer at a coarse resolution with a step
 budget; it either stays stable for the budget (or the revolutions asked) or is
 stopped by the watchdog, whose diagnosis is recorded.  The matrix varies one
 or two axes at a time around a base point (Re 3.94, Sc 1000, beta_t 0.25,
-shifting 0.05, 1,500 particles, recoupled):
+shifting 0.05, 800 particles, recoupled):
 
 * Re x beta_t for both schemes (the explicit time step's two limits),
 * Sc from 1 to 1e5, resolution from coarse to fine, shifting on and off.
 
 Writes results/stability/stability.csv, stability.md and stability_map.png.
-Run: python workflow/scripts/stability.py [--steps 1500] [--out results/stability]
+Run: python workflow/scripts/stability.py [--steps 600] [--out results/stability]
 """
 
 import argparse
@@ -28,11 +28,11 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "src"))
 from sphsolver.scenes.mixer import build_mixer  # noqa: E402
 from sphsolver.simulation import Simulation, SimulationDiverged, SolverOptions  # noqa: E402
 
-BASE = dict(re=3.94, sc=1000.0, beta_t=0.25, shifting=0.05, particles=1500, scheme="recoupled")
-RE = [0.01, 0.1, 1.0, 3.94, 20.0, 100.0, 500.0]
+BASE = dict(re=3.94, sc=1000.0, beta_t=0.25, shifting=0.05, particles=800, scheme="recoupled")
+RE = [0.01, 1.0, 3.94, 100.0, 500.0]
 BETA = [0.05, 0.25, 0.5, 1.0, 2.0]
 SC = [1.0, 1000.0, 1e5]
-PARTICLES = [400, 1500, 6200]
+PARTICLES = [400, 800, 3100]
 SHIFTING = [0.0, 0.05, 0.2]
 
 
@@ -95,7 +95,7 @@ def stability_map(df, path):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=1500, help="step budget per run")
+    ap.add_argument("--steps", type=int, default=600, help="step budget per run")
     ap.add_argument("--revolutions", type=float, default=2.0, help="revolution budget per run")
     ap.add_argument("--out", default="results/stability", help="output folder")
     a = ap.parse_args(argv)
