@@ -109,3 +109,14 @@ def final_targets():
         f"{RESULTS}/table.md",
         f"{RESULTS}/figures",
     ]
+
+
+# SPHERIC test 6 validation runs (workflow/rules/studies.smk).
+SPHERIC6_RE = ["50", "100", "150"]
+SPHERIC6_SCHEMES = ["recoupled", "standard"]
+
+
+def spheric6_files():
+    """The validation runs: both schemes at the benchmark's three Re."""
+    return expand(f"{RESULTS}/validation/spheric6_Re{{re}}_{{scheme}}.nc",
+                  re=SPHERIC6_RE, scheme=SPHERIC6_SCHEMES)

@@ -38,3 +38,40 @@ rule front:
     shell:
         "python workflow/scripts/front.py --cases {input} --revolution {params.revolution}"
         " --out-md {output.md} --out-csv {output.csv} --out-png {output.png} > {log} 2>&1"
+
+
+# SPHERIC benchmark test 6 (moving square), paper section 6: both schemes at the
+# benchmark's three Reynolds numbers, at the paper's 20,000 particles.
+
+
+rule spheric6_case:
+    output:
+        f"{RESULTS}/validation/spheric6_Re{{sre}}_{{scheme}}.nc",
+    log:
+        f"{LOGS}/validation/spheric6_Re{{sre}}_{{scheme}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/validation/spheric6_Re{{sre}}_{{scheme}}.tsv"
+    wildcard_constraints:
+        sre=r"\d+",
+        scheme="recoupled|standard",
+    conda:
+        "../envs/sphsolver.yaml"
+    threads: 1
+    shell:
+        "python workflow/scripts/spheric6.py --re {wildcards.sre} --scheme {wildcards.scheme}"
+        " --particles 20000 --t-end 8 --threads {threads} --output {output} > {log} 2>&1"
+
+
+rule validation:
+    input:
+        spheric6_files(),
+    output:
+        table=f"{RESULTS}/validation/spheric6_table.md",
+        figure=f"{RESULTS}/validation/spheric6_cd.png",
+    log:
+        f"{LOGS}/validation/report.log",
+    conda:
+        "../envs/sphsolver.yaml"
+    shell:
+        "python workflow/scripts/spheric6_report.py --inputs {input}"
+        " --output-dir $(dirname {output.table}) > {log} 2>&1"
