@@ -112,7 +112,7 @@ def final_targets():
 
 
 # SPHERIC test 6 validation runs (workflow/rules/studies.smk).
-SPHERIC6_RE = ["50", "100", "150"]
+SPHERIC6_RE = ["050", "100", "150"]  # as the reference files name them
 SPHERIC6_SCHEMES = ["recoupled", "standard"]
 
 
