@@ -105,7 +105,7 @@ def _write_vtk(folder, rev, f):
 def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revolutions=15.0,
              scheme="recoupled", beta_t=0.4, shifting=0.05, scene=None,
              samples_per_revolution=20, snapshots=(0, 1, 2, 4, 8, 15), checkpoint_minutes=5.0,
-             resume=False, vtk=None, conservative_diffusion=False, threads=None,
+             resume=False, vtk=None, conservative_diffusion=True, threads=None,
              progress_percent=5.0, spin_up_revolutions=SPIN_UP_REVOLUTIONS,
              max_density_error=MAX_DENSITY_ERROR):
     """Run one mixer case and write ``output`` (NetCDF).  Returns the Dataset.

@@ -74,9 +74,13 @@ def build_parser():
                      help="time-step factor beta_t of eq. 28, 0 < BETA <= 2")
     num.add_argument("--shifting", type=float, default=0.05, metavar="EPS",
                      help="particle-shifting coefficient of eqs. 29-34, >= 0 (0 disables shifting)")
-    num.add_argument("--conservative-diffusion", action="store_true",
-                     help="use the conservative (pairwise symmetric) form of the concentration "
-                          "diffusion operator instead of eq. 8")
+    num.add_argument("--conservative-diffusion", action=argparse.BooleanOptionalAction,
+                     default=True,
+                     help="concentration: pairwise antisymmetric diffusion, no Taylor "
+                          "correction of C by shifting (conserves total C, keeps C in "
+                          "[0, 1]); --no-conservative-diffusion: eq. 8 and the Taylor "
+                          "correction of eq. 34, as printed (not bounded: C left [0, 1] "
+                          "over 15 revolutions)")
     num.add_argument("--threads", type=int, default=1, metavar="N",
                      help="Numba threads for this case, >= 1")
 
