@@ -177,11 +177,9 @@ def test_spinup_solid_body_rotation(spinup, scheme):
     assert r["max_radius"] < r["max_radius_start"] + 0.5 / 12  # stays off the wall
 
 
-@pytest.mark.xfail(reason="recoupled eq. 24 compresses a rotating fluid uniformly "
-                          "(mean density +2.3 % after R^2/nu at Re 5, n_radius 12; "
-                          "standard scheme +0.01 %): see the validation report",
-                   strict=False)
 def test_spinup_recoupled_mean_density(spinup):
+    """Eq. 24 as printed compressed a rotating fluid by +2.3 % after R^2/nu; with the
+    convective term and the volume constraint the mean density holds."""
     assert abs(spinup["recoupled"]["mean_density_drift"][-1]) < 0.01
 
 
