@@ -7,7 +7,7 @@ geometries: [circular]
 rotations: [co]
 re: [3.94]
 revolutions: 4
-resolutions: [800, 1500, 3100, 6200]
+resolutions: [800, 1500, 3100]
 schemes: [recoupled, standard]
 beta_ts: [0.25, 0.4]
 snapshot_revolutions: [0, 4]
