@@ -60,6 +60,9 @@ rule spheric6_case:
     shell:
         "python workflow/scripts/spheric6.py --re {wildcards.sre} --scheme {wildcards.scheme}"
         " --particles 20000 --t-end 8 --threads {threads} --output {output} > {log} 2>&1"
+        # a run the watchdog stops (the standard scheme at Re 100 and 150) is a
+        # result: its file records the diagnosis in the 'status' attribute
+        " || grep -q 'status diverged' {log}"
 
 
 rule validation:

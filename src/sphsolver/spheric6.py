@@ -1,0 +1,331 @@
+"""SPHERIC test 6 (moving square, paper section 6): run, reference data and metrics.
+
+Used by ``workflow/scripts/spheric6.py`` (one run -> NetCDF),
+``workflow/scripts/spheric6_report.py`` (figures and table) and
+``tests/test_spheric6.py`` (a coarse run against the reference).
+
+The benchmark's reference (Colicchio et al., finite differences with a level
+set, 600 x 300 grid) is published with the SPHERIC validation tests (test 6,
+https://www.spheric-sph.org/tests/test-06); this project reads it from a
+folder given as an option, by default ``../shared/reference/spheric6``
+beside the repository checkout, and never copies it.
+
+Metrics over the window t in [1.5, 8] (after the acceleration pulse):
+
+* MAD % = mean |C_D(t) - C_D,ref(t)| / mean C_D,ref x 100, the simulation
+  interpolated linearly to the reference times.  The reference is first
+  smoothed by the same centred 0.1 s moving average used for the noise,
+  because its high-frequency wiggles are numerical and "to be ignored when
+  comparing" (reference README); ``mad_raw_percent`` uses the raw records.
+* noise = RMS of (C_D - its centred 0.1 s moving average) (the reference's own
+  noise by this definition is 0.045 at Re = 150; 0.047 in the task statement,
+  whose exact window convention is not known).
+* MAD of the 0.5 s moving average of C_D ("lowpass", a diagnostic): the part of
+  the deviation that is not oscillation faster than ~2 Hz (bias and slow drift).
+"""
+
+import math
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from . import __version__, forces
+from .scenes.moving_square import moving_square, square_vertices
+from .simulation import Simulation, SimulationDiverged, SolverOptions
+
+WINDOW = (1.5, 8.0)
+SMOOTH = 0.1     # s, moving-average width of the noise measure
+LOWPASS = 0.5    # s, moving average that keeps only the slow part of C_D (diagnostic)
+COVER_TOL = 0.01  # s, how far the samples may stop short of the window's end
+DEFAULT_REFERENCE = Path(__file__).resolve().parents[3] / "shared" / "reference" / "spheric6"
+
+SERIES = {
+    "cd_pressure": ("1", "pressure part of the drag coefficient C_D"),
+    "cd_viscous": ("1", "viscous part of the drag coefficient C_D"),
+    "cd": ("1", "drag coefficient C_D = -F_x / (0.5 rho0 U_max^2 L)"),
+    "cl": ("1", "lift coefficient F_y / (0.5 rho0 U_max^2 L)"),
+    "cd_instantaneous": ("1", "C_D at the sample time (not interval-averaged)"),
+    "body_x": ("m", "x position of the square's centre"),
+    "body_u": ("m s-1", "x velocity of the square"),
+    "kinetic_energy": ("J m-1", "kinetic energy of the fluid per unit depth"),
+    "max_density_error": ("1", "max |rho/rho0 - 1| over fluid particles"),
+    "dt": ("s", "last time step"),
+}
+SNAP = {"x": ("m", "x position at the end of the run"),
+        "y": ("m", "y position at the end of the run"),
+        "u": ("m s-1", "x velocity at the end of the run"),
+        "v": ("m s-1", "y velocity at the end of the run"),
+        "p": ("Pa", "pressure at the end of the run")}
+
+
+# --------------------------------------------------------------------------- reference
+def reference_file(folder, re):
+    return Path(folder) / f"Force_Re{int(round(re)):03d}.dat"
+
+
+def read_columns(path, ncol=3):
+    """Numeric rows of a Tecplot-headed text file (lines that do not parse are skipped)."""
+    rows = []
+    with open(path) as fh:
+        for line in fh:
+            parts = line.replace(",", " ").split()
+            if len(parts) < ncol:
+                continue
+            try:
+                rows.append([float(v) for v in parts[:ncol]])
+            except ValueError:
+                continue
+    if not rows:
+        raise ValueError(f"{path}: no numeric rows")
+    return np.array(rows)
+
+
+def read_reference(folder, re):
+    """Reference C_D(t): dict of numpy arrays t, cd_pressure, cd_viscous, cd."""
+    path = reference_file(folder, re)
+    if not path.is_file():
+        raise FileNotFoundError(f"SPHERIC test 6 reference for Re = {re:g} not found: {path}")
+    a = read_columns(path, 3)
+    a = a[np.argsort(a[:, 0], kind="stable")]
+    return dict(t=a[:, 0], cd_pressure=a[:, 1], cd_viscous=a[:, 2], cd=a[:, 1] + a[:, 2])
+
+
+# --------------------------------------------------------------------------- metrics
+def moving_average(t, f, width=SMOOTH):
+    """Centred moving average over |t' - t| <= width/2 (uniform sampling assumed)."""
+    t = np.asarray(t, float)
+    f = np.asarray(f, float)
+    dt = float(np.median(np.diff(t)))
+    k = max(0, int(round(0.5 * width / dt)))
+    if k == 0 or f.size < 2 * k + 1:
+        return f.copy()
+    c = np.cumsum(np.concatenate([[0.0], f]))
+    out = f.copy()
+    out[k:-k] = (c[2 * k + 1:] - c[:-2 * k - 1]) / (2 * k + 1)
+    for i in list(range(k)) + list(range(f.size - k, f.size)):   # shrinking window at the ends
+        a, b = max(0, i - k), min(f.size, i + k + 1)
+        out[i] = f[a:b].mean()
+    return out
+
+
+def noise(t, f, window=WINDOW, width=SMOOTH):
+    """RMS of (f - its centred moving average) over the window."""
+    t = np.asarray(t, float)
+    r = np.asarray(f, float) - moving_average(t, f, width)
+    w = (t >= window[0]) & (t <= window[1])
+    return float(np.sqrt(np.mean(r[w] ** 2)))
+
+
+def mad_percent(t, cd, ref, window=WINDOW, smooth_reference=True, key="cd"):
+    """Mean |C_D - C_D,ref| over the window / mean C_D,ref, in %."""
+    tr = ref["t"]
+    fr = moving_average(tr, ref[key]) if smooth_reference else ref[key]
+    w = (tr >= window[0]) & (tr <= window[1])
+    t = np.asarray(t, float)
+    # time stamps are interval centroids: the last one is up to a few ms before t_end
+    if t.size < 2 or t[-1] < window[1] - COVER_TOL or t[0] > window[0] + COVER_TOL:
+        raise ValueError(f"the run does not cover the window {window}")
+    sim = np.interp(tr[w], t, cd)
+    return float(100.0 * np.mean(np.abs(sim - fr[w])) / np.mean(fr[w]))
+
+
+def metrics(ds, ref, window=WINDOW):
+    """MAD (smoothed and raw reference), noise, parts' MAD, of one run's Dataset."""
+    t = ds["time"].values
+    out = dict(mad_percent=mad_percent(t, ds["cd"].values, ref, window),
+               mad_raw_percent=mad_percent(t, ds["cd"].values, ref, window,
+                                           smooth_reference=False),
+               mad_pressure_percent=mad_percent(t, ds["cd_pressure"].values, ref, window,
+                                                key="cd_pressure"),
+               mad_lowpass_percent=mad_percent(t, moving_average(t, ds["cd"].values, LOWPASS),
+                                               ref, window),
+               noise=noise(t, ds["cd"].values, window),
+               mean_cd=float(np.mean(ds["cd"].values[(t >= window[0]) & (t <= window[1])])),
+               mean_cd_reference=float(np.mean(ref["cd"][(ref["t"] >= window[0])
+                                                         & (ref["t"] <= window[1])])))
+    wv = (ref["t"] >= window[0]) & (ref["t"] <= window[1])
+    sim_v = np.interp(ref["t"][wv], t, ds["cd_viscous"].values)
+    out["mean_cd_viscous"] = float(np.mean(sim_v))
+    out["mean_cd_viscous_reference"] = float(np.mean(ref["cd_viscous"][wv]))
+    return out
+
+
+# --------------------------------------------------------------------------- running
+def _coefficients(sim, surf, pressure):
+    """(C_D pressure, C_D viscous, C_L) of the force body at sim.t."""
+    sc = sim.scene
+    k = forces.force_bodies(sc)[0]
+    f = forces.body_force(sim, k, surf, pressure=pressure)
+    u_max, L = sc.params["u_max"], sc.params["L"]
+    cp, cv, _ = forces.drag_coefficients(f, sc.rho0, u_max, L)
+    return np.array([cp, cv, f.fy / (0.5 * sc.rho0 * u_max ** 2 * L)])
+
+
+def _record(sim, rec, t, coef, inst):
+    sc = sim.scene
+    st = sc.bodies[forces.force_bodies(sc)[0]].motion.state(t)
+    dg = sim.diagnostics()
+    vals = dict(cd_pressure=coef[0], cd_viscous=coef[1], cd=coef[0] + coef[1], cl=coef[2],
+                cd_instantaneous=inst[0] + inst[1], body_x=st[0], body_u=st[2],
+                kinetic_energy=dg["kinetic_energy"], max_density_error=dg["max_density_error"],
+                dt=sim.dt)
+    rec["time"].append(float(t))
+    for k_, v in vals.items():
+        rec[k_].append(float(v))
+
+
+def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=20.0,
+             sample_dt=0.01, beta_t=0.25, shifting=0.05, pressure="shepard",
+             motion_file=None, progress=None, progress_every=0.25, threads=None,
+             max_density_error=0.05):
+    """Run SPHERIC test 6 and return an xarray Dataset (time series + final snapshot).
+
+    The force is evaluated after every time step; each sample k is the mean
+    over the steps in the interval ((k - 1/2) sample_dt, (k + 1/2) sample_dt]
+    (weights dt, time stamp = the weighted mean time), so that the sampled
+    series is not aliased by the solver's pressure fluctuations at the time
+    step scale; the instantaneous value at the sample time is kept as
+    ``cd_instantaneous``.  Sample 0 is the state at t = 0.
+    progress: callable(str) for progress lines (None: silent).
+    max_density_error: the watchdog's bound on |rho/rho0 - 1| (SolverOptions).
+    """
+    if threads:
+        import numba
+        numba.set_num_threads(int(threads))
+    scene = moving_square(re=re, particles=particles, c0=c0, motion_file=motion_file,
+                          t_end=max(10.0, t_end + 1.0))
+    opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
+                         max_density_error=max_density_error)
+    sim = Simulation(scene, opts)
+    solver_options = {f"option_{k}": v for k, v in sim.options_dict().items()}
+    surf = forces.polygon_surface(square_vertices(), scene.dx)
+    rec = {k: [] for k in ("time", *SERIES)}
+    t_wall0 = time.perf_counter()
+    c = _coefficients(sim, surf, pressure)
+    _record(sim, rec, 0.0, c, c)
+    nsample = max(1, int(round(t_end / sample_dt)))
+    next_report = progress_every
+    status = "complete"
+    try:
+        for k in range(1, nsample + 1):
+            tk = min(k * sample_dt, t_end)
+            edges = (tk, min((k + 0.5) * sample_dt, t_end)) if k < nsample else (t_end,)
+            acc = np.zeros(3)
+            tw = 0.0
+            wsum = 0.0
+            inst = None
+            for edge in edges:
+                while sim.t < edge * (1.0 - 1e-12):
+                    dt = min(sim.stable_dt(), edge - sim.t)
+                    sim.step(dt)
+                    c = _coefficients(sim, surf, pressure)
+                    acc += dt * c
+                    tw += dt * sim.t
+                    wsum += dt
+                if inst is None:
+                    inst = _coefficients(sim, surf, pressure)
+            _record(sim, rec, tw / wsum, acc / wsum, inst)
+            if progress is not None and sim.t >= next_report - 1e-9:
+                el = time.perf_counter() - t_wall0
+                eta = el / sim.t * (t_end - sim.t)
+                progress(f"t = {sim.t:6.3f} / {t_end:g} s  steps {sim.nstep:7d}  "
+                         f"C_D = {rec['cd'][-1]:7.3f} (p {rec['cd_pressure'][-1]:6.3f}, "
+                         f"v {rec['cd_viscous'][-1]:6.3f})  max|drho| "
+                         f"{rec['max_density_error'][-1]:.4f}  wall {el:7.1f} s  ETA {eta:6.0f} s")
+                next_report += progress_every
+    except SimulationDiverged as err:
+        status = f"diverged: {err}"
+        if progress is not None:
+            progress(status)
+    wall = time.perf_counter() - t_wall0
+    f = sim.fluid()
+    params = dict(scene.params)
+    params.update(scheme=scheme, t_end=float(t_end), sample_dt=float(sample_dt),
+                  beta_t=float(beta_t), shifting=float(shifting), pressure_evaluation=pressure,
+                  force_method="surface stress on wall-row elements (sphsolver.forces), "
+                               "mean over each sampling interval",
+                  reynolds_number=float(re))
+    params.update(solver_options)
+    info = dict(steps=int(sim.nstep), wall_time_s=float(wall), status=status,
+                numba_threads=_threads(), t_final=float(sim.t), **provenance())
+    return _dataset(rec, f, params, info)
+
+
+CORE_FILES = ("kernel", "neighbours", "operators", "boundaries", "schemes", "shifting",
+              "simulation", "motion", "scene")
+
+
+def provenance():
+    """git commit of the checkout (with '-dirty') and a hash of the solver core sources."""
+    import hashlib
+    import subprocess
+    here = Path(__file__).resolve().parent
+    h = hashlib.sha1()
+    for name in CORE_FILES:
+        try:
+            h.update((here / f"{name}.py").read_bytes())
+        except OSError:
+            pass
+    try:
+        commit = subprocess.run(["git", "-C", str(here), "describe", "--always", "--dirty"],
+                                capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit = ""
+    return dict(git_commit=commit or "unknown", core_sources_sha1=h.hexdigest()[:12])
+
+
+def _threads():
+    try:
+        import numba
+        return int(numba.get_num_threads())
+    except Exception:   # pragma: no cover
+        return -1
+
+
+def _dataset(rec, f, params, info):
+    ds = xr.Dataset(coords={"time": ("time", np.asarray(rec["time"]),
+                                     {"units": "s", "long_name": "time", "axis": "T"})})
+    for k, (units, name) in SERIES.items():
+        ds[k] = ("time", np.asarray(rec[k]), {"units": units, "long_name": name})
+    for k, (units, name) in SNAP.items():
+        ds["snapshot_" + k] = ("particle", np.asarray(f[k]), {"units": units, "long_name": name})
+    ds["snapshot_time"] = ((), float(info["t_final"]),
+                           {"units": "s", "long_name": "time of the particle snapshot"})
+    attrs = dict(params)
+    attrs.update(info)
+    ds.attrs = _global_attrs("SPHERIC benchmark test 6: drag on a square moving in a box", attrs)
+    return ds
+
+
+def _global_attrs(title, params):
+    try:
+        from . import io
+        return io.global_attrs(title, params)
+    except ImportError:   # pragma: no cover - io is a sibling module of the package
+        import datetime as _dt
+        now = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+        a = {"Conventions": "CF-1.8", "title": title, "source": f"sphsolver {__version__}",
+             "history": f"{now}: created by sphsolver {__version__}"}
+        a.update({k: (int(v) if isinstance(v, bool) else v) for k, v in params.items()})
+        return a
+
+
+def write(ds, path):
+    """Write atomically (temporary file in the target folder, then os.replace)."""
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    tmp = os.path.join(folder, f".tmp_{os.getpid()}_{os.path.basename(path)}")
+    try:
+        enc = {k: {"_FillValue": None} for k in ds.variables}
+        for k in SNAP:
+            enc["snapshot_" + k].update(zlib=True, complevel=4)
+        ds.to_netcdf(tmp, encoding=enc)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise

@@ -1,0 +1,148 @@
+"""Body force from the surface stress (sphsolver.forces, paper eqs. 39-41).
+
+Exactness on fields the discretisation must reproduce (on the initial lattice
+of the moving-square scene, dx = 1/8):
+
+* surface elements: every face of the square integrates to its length and the
+  closed sum of n ds vanishes, so a uniform pressure exerts no force;
+* hydrostatic pressure p = rho g x with the body force g (the wall pressure
+  condition, eq. 37, extrapolates along g exactly): F = -rho g V_body;
+* any linear pressure field with the "linear" (moving least squares) option;
+* linear shear u = gamma (y - 3) above the top face: du/dy = gamma exactly
+  (corrected one-sided gradient), traction mu gamma;
+* a fluid at rest at t = 0 exerts no force;
+* a square moving steadily through a viscous fluid (Re = 10) has a positive
+  pressure drag and a positive viscous drag.
+"""
+
+import numpy as np
+import pytest
+
+from sphsolver import forces
+from sphsolver.motion import Translation
+from sphsolver.scenes.moving_square import moving_square, square_vertices
+from sphsolver.simulation import Simulation
+
+
+@pytest.fixture(scope="module")
+def setup():
+    sc = moving_square(re=150, particles=3000, c0=20.0)
+    sim = Simulation(sc)
+    surf = forces.polygon_surface(square_vertices(), sc.dx)
+    return sc, sim, surf
+
+
+def test_surface_elements(setup):
+    sc, _, surf = setup
+    assert surf.ds.sum() == pytest.approx(4.0, rel=1e-12)
+    assert abs(np.sum(surf.nx * surf.ds)) < 1e-12 and abs(np.sum(surf.ny * surf.ds)) < 1e-12
+    for nx, ny in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        face = (np.abs(surf.nx - nx) < 1e-12) & (np.abs(surf.ny - ny) < 1e-12)
+        assert surf.ds[face].sum() == pytest.approx(1.0, rel=1e-12)
+
+
+def test_rest_gives_zero(setup):
+    _, sim, surf = setup
+    f = forces.body_force(sim, "square", surf)
+    assert (f.fx, f.fy) == (0.0, 0.0)
+    assert forces.drag_coefficients(f) == (0.0, 0.0, 0.0)
+
+
+def test_hydrostatic_pressure_exact(setup):
+    sc, sim, surf = setup
+    nf = sim.nf
+    saved_g, saved_p = sc.g, sim.s.p.copy()
+    try:
+        G = 0.7
+        sc.g = (G, 0.0)
+        sim.s.p[:nf] = sc.rho0 * G * sim.s.x[:nf]
+        for mode in ("shepard", "linear"):
+            f = forces.body_force(sim, "square", surf, pressure=mode)
+            assert f.fx_p == pytest.approx(-sc.rho0 * G * 1.0, rel=1e-10)
+            assert abs(f.fy_p) < 1e-10
+    finally:
+        sc.g = saved_g
+        sim.s.p[:] = saved_p
+
+
+def test_linear_pressure_exact_with_mls(setup):
+    sc, sim, surf = setup
+    nf = sim.nf
+    saved = sim.s.p.copy()
+    try:
+        sim.s.p[:nf] = 0.7 * sim.s.x[:nf] + 0.3 * sim.s.y[:nf] + 5.0
+        f = forces.body_force(sim, "square", surf, pressure="linear")
+        assert f.fx_p == pytest.approx(-0.7, rel=1e-9)
+        assert f.fy_p == pytest.approx(-0.3, rel=1e-9)
+    finally:
+        sim.s.p[:] = saved
+
+
+def test_linear_shear_exact(setup):
+    sc, sim, surf = setup
+    nf = sim.nf
+    saved = sim.s.u.copy()
+    try:
+        gamma = 2.0
+        sim.s.u[:nf] = gamma * (sim.s.y[:nf] - 3.0)
+        f = forces.body_force(sim, "square", surf, elements=True)
+        el = f.elements
+        top = (np.abs(el["y"] - 3.0) < 1e-12) & (el["ny"] > 0.5) & (el["x"] > 1.0) & (el["x"] < 2.0)
+        assert top.sum() >= 5
+        np.testing.assert_allclose(el["grad_u"][top, 1], gamma, rtol=1e-10)
+        np.testing.assert_allclose(el["traction_v"][top, 0], sc.rho0 * sc.nu * gamma, rtol=1e-10)
+    finally:
+        sim.s.u[:] = saved
+
+
+def test_steady_motion_low_re_positive_drag():
+    """Square at U = 1 after a smooth 0.3 s ramp, Re = 10: pressure and viscous drag > 0."""
+    sc = moving_square(re=10, particles=2000, c0=20.0)
+    t = np.linspace(0.0, 0.3, 31)
+    u = 0.5 * (1.0 - np.cos(np.pi * t / 0.3))
+    sq = sc.bodies[1]
+    sq.motion = Translation(t=np.append(t, 5.0), u=np.append(u, 1.0), v=np.zeros(32),
+                            centre=sq.motion.centre)
+    sim = Simulation(sc)
+    surf = forces.polygon_surface(square_vertices(), sc.dx)
+    cps, cvs = [], []
+    while sim.t < 1.2:
+        sim.step()
+        if sim.t > 0.8:
+            cp, cv, _ = forces.drag_coefficients(forces.body_force(sim, 1, surf))
+            cps.append(cp)
+            cvs.append(cv)
+    assert np.mean(cps) > 0.5      # the pressure part of C_D at Re = 10 is O(1-3)
+    assert np.mean(cvs) > 0.2      # and the viscous part is a sizeable fraction of it
+
+
+def test_scene_layout():
+    """Lattice fluid tiling the 49 m^2 exactly, >= dx/2 from every wall; body rows and normals."""
+    from sphsolver.scenes.moving_square import pulse_velocity
+    sc = moving_square(re=150, particles=20000)
+    dx = sc.dx
+    assert dx == pytest.approx(0.05)
+    assert sc.n_fluid == 19600 == round(49.0 / dx ** 2)
+    x, y = sc.fluid_x, sc.fluid_y
+    assert np.min(np.minimum.reduce([x, 10 - x, y, 5 - y])) == pytest.approx(dx / 2)
+    qx = np.maximum(np.maximum(1.0 - x, x - 2.0), 0.0)
+    qy = np.maximum(np.maximum(2.0 - y, y - 3.0), 0.0)
+    assert np.min(np.hypot(qx, qy)) >= dx / 2 * (1 - 1e-9)
+    box, sq = sc.bodies
+    assert sq.force and not box.force
+    b = sq.boundary
+    assert set(np.round(b.depth / dx, 9)) == {0.0, 1.0, 2.0}
+    # every square particle lies inside the square, normals point out of it
+    assert np.all((b.x >= 1 - 1e-12) & (b.x <= 2 + 1e-12) & (b.y >= 2 - 1e-12) & (b.y <= 3 + 1e-12))
+    assert np.all((b.x - 1.5) * b.nx + (b.y - 2.5) * b.ny > 0)
+    # box particles on or outside the box, normals into it
+    bb = box.boundary
+    outside = (bb.x <= 1e-12) | (bb.x >= 10 - 1e-12) | (bb.y <= 1e-12) | (bb.y >= 5 - 1e-12)
+    assert np.all(outside)
+    assert np.all((5.0 - bb.x) * bb.nx + (2.5 - bb.y) * bb.ny > 0)
+    # motion: the benchmark's Gaussian pulse
+    m = sq.motion
+    assert m.state(0.0)[2] == pytest.approx(0.0, abs=1e-12)
+    assert pulse_velocity(0.856) == pytest.approx(0.99, abs=1e-3)
+    assert m.state(8.0)[2] == pytest.approx(0.999899, abs=1e-5)
+    assert m.state(8.0)[0] == pytest.approx(8.97355, abs=1e-3)   # Motion_Body.dat x(8) = 8.9736

@@ -1,0 +1,121 @@
+"""SPHERIC test 6 (moving square) on a coarse lattice against the benchmark reference.
+
+Coarse case: Re = 50, ~3,000 fluid particles (dx = L/8, 3,136 particles),
+recoupled scheme, c0 = 20, to t = 4 s (about 35 s here on one thread, plus
+the JIT compilation).  Re = 50 rather than 150: at L/dx = 8 the Re = 150 case
+is dominated by the pressure fluctuations shed at the square's sharp corners
+(MAD ~100-120 % over [1.5, 4], which a C_D of 0 would also give), while at
+Re = 50 the coarse case is a meaningful check.
+
+Bounds, from the resolution study (recoupled, c0 = 20; MAD over t in [1.5, 4]
+of the interval-averaged C_D against the 0.1 s-smoothed reference, in % of
+the reference mean; definitions in ``sphsolver.spheric6``):
+
+    Re    L/dx  particles   MAD [1.5,4]  mean C_D / ref   noise
+    50      8     3,136        37.0        2.61 / 2.36    0.50
+    50     20    19,600        26.9        2.60 / 2.36    0.20
+    150     8     3,136       119          2.46 / 1.75    0.88
+    150    10     4,900        74          2.08 / 1.75    0.76
+    150    14     9,604        52          2.05 / 1.75    0.50
+    150    20    19,600        45          1.89 / 1.75    0.55
+
+(full window [1.5, 8]: results/validation/spheric6_table.md).  The bound
+MAD < 50 % sits above the coarse value (37 %) with room for the run-to-run
+spread of this unsteady flow under small perturbations (c0 = 19.9 or
+beta_t = 0.24 instead of 20 and 0.25: MAD_SPREAD_NOTE) and well below the
+100 % of a vanishing or sign-flipped force.  The test also checks:
+
+* C_D = 0 at t = 0 (fluid at rest, p = 0) and |C_D| < 0.05 for t <= 0.05
+  (reference < 0.02);
+* the rise during the acceleration pulse, t in [0.1, 0.35], dominated by the
+  added mass and resolved even at L/dx = 8: MAD 6 % (10 % at L/dx = 20),
+  bound 15 %;
+* the peak: at t = 0.58 (reference 0.561) within 0.04 s; its height 12.8
+  (reference 9.80; 11.8 at L/dx = 20: the weakly compressible start overshoots
+  by ~20 % at c0 = 20), bound (1, 1.5) x reference;
+* the mean over [1.5, 4] within (0.9, 1.3) x the reference mean (1.11);
+* noise (RMS of C_D minus its 0.1 s moving average) below 0.8 (0.50);
+* the viscous part within 30 % of the reference (0.42 vs 0.46).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sphsolver import spheric6 as s6
+
+REFERENCE = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "spheric6"
+RE = 50.0
+MAD_BOUND = 50.0
+REF_FILE = REFERENCE / "Force_Re050.dat"
+
+pytestmark = pytest.mark.skipif(
+    not REF_FILE.is_file(),
+    reason=f"SPHERIC test 6 reference data not found at {REFERENCE} (the benchmark's "
+           "Force_Re150.dat, published with the SPHERIC validation tests, test 6)")
+
+
+@pytest.fixture(scope="module")
+def coarse():
+    ds = s6.run_case(re=RE, scheme="recoupled", particles=3000, t_end=4.0, c0=20.0)
+    return ds, s6.read_reference(REFERENCE, RE)
+
+
+def test_reference_loader_skips_tecplot_headers():
+    for re, nrow in ((50, 2670), (100, 2667), (150, 2667)):
+        r = s6.read_reference(REFERENCE, re)
+        assert r["t"].size == nrow
+        assert r["t"][0] == pytest.approx(0.003)
+        assert np.all(np.diff(r["t"]) > 0)
+    r = s6.read_reference(REFERENCE, 150)
+    k = np.argmax(r["cd"])
+    assert r["cd"][k] == pytest.approx(8.58, abs=0.01)
+    assert r["t"][k] == pytest.approx(0.561, abs=0.002)
+
+
+def test_completes(coarse):
+    ds, _ = coarse
+    assert ds.attrs["status"] == "complete"
+    assert ds["time"].values[-1] == pytest.approx(4.0, abs=0.01)
+
+
+def test_zero_at_start(coarse):
+    ds, _ = coarse
+    t, cd = ds["time"].values, ds["cd"].values
+    assert abs(cd[0]) < 1e-12 and t[0] == 0.0
+    assert np.all(np.abs(cd[t <= 0.05]) < 0.05)
+
+
+def test_mad_against_reference(coarse):
+    ds, ref = coarse
+    mad = s6.mad_percent(ds["time"].values, ds["cd"].values, ref, (1.5, 4.0))
+    assert mad < MAD_BOUND
+
+
+def test_acceleration_phase(coarse):
+    ds, ref = coarse
+    t, cd = ds["time"].values, ds["cd"].values
+    assert s6.mad_percent(t, cd, ref, (0.1, 0.35)) < 15.0
+    w = (t > 0.3) & (t < 0.9)
+    k = np.argmax(cd[w])
+    assert abs(t[w][k] - 0.561) < 0.04
+    peak_ref = ref["cd"].max()            # 9.80 at t = 0.561
+    assert peak_ref < cd[w][k] < 1.5 * peak_ref
+
+
+def test_mean_and_noise(coarse):
+    ds, ref = coarse
+    m = s6.metrics(ds, ref, (1.5, 4.0))
+    assert 0.9 < m["mean_cd"] / m["mean_cd_reference"] < 1.3
+    assert m["noise"] < 0.8
+    assert m["mean_cd_viscous"] == pytest.approx(m["mean_cd_viscous_reference"], rel=0.3)
+
+
+def test_motion_file_matches_gaussian_fit():
+    from sphsolver.scenes.moving_square import moving_square
+    fit = moving_square(particles=1000).bodies[1].motion
+    tab = moving_square(particles=1000, motion_file=REFERENCE / "Motion_Body.dat").bodies[1].motion
+    for t in (0.3, 0.526, 1.0, 4.0, 8.0):
+        assert tab.state(t)[2] == pytest.approx(fit.state(t)[2], abs=2e-4)   # velocity
+        assert tab.state(t)[0] == pytest.approx(fit.state(t)[0], abs=2e-4)   # centre x

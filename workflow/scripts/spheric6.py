@@ -1,0 +1,135 @@
+#!/usr/bin/env python
+"""Run SPHERIC benchmark test 6 (moving square, paper section 6) and write its NetCDF file.
+
+By hand, e.g.
+
+    python workflow/scripts/spheric6.py --re 150 --scheme recoupled --particles 20000 \\
+        --output results/validation/spheric6_Re150_recoupled.nc
+
+Samples the drag coefficient C_D (pressure and viscous parts, sphsolver.forces)
+every --sample-dt seconds and writes a CF-style NetCDF file (variables
+cd_pressure, cd_viscous, cd on dimension time; the final fluid x, y, u, v, p
+as snapshot_* on dimension particle; every run parameter, the step count and
+the wall time as global attributes), atomically.  With the reference folder
+present it also prints the run's deviation from the benchmark reference.
+The run logic lives in ``sphsolver.spheric6.run_case``.
+
+The validation set behind results/validation/spheric6_table.md (one thread,
+NUMBA_NUM_THREADS=1, logs in logs/spheric6_*.log), then
+``python workflow/scripts/spheric6_report.py``:
+
+    for re in 150 100 50; do for s in recoupled standard; do
+      python workflow/scripts/spheric6.py --re $re --scheme $s --particles 20000 \
+        --output results/validation/spheric6_Re$(printf %03d $re)_$s.nc; done; done
+    for n in 5000 10000; do python workflow/scripts/spheric6.py --particles $n \
+        --output results/validation/spheric6_Re150_recoupled_n$n.nc; done
+    python workflow/scripts/spheric6.py --particles 10000 --c0 40 \
+        --output results/validation/spheric6_Re150_recoupled_n10000_c40.nc
+    python workflow/scripts/spheric6.py --scheme standard --max-density-error 0.1 \
+        --output results/validation/spheric6_Re150_standard_watchdog10.nc
+"""
+
+import argparse
+import math
+import os
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+DEFAULT_REFERENCE = REPO.parent / "shared" / "reference" / "spheric6"
+SCHEMES = ("recoupled", "standard")
+
+
+def build_parser():
+    p = argparse.ArgumentParser(
+        prog="spheric6.py",
+        description="SPHERIC test 6: drag on a square moving through a closed box "
+                    "(Re = U_max L / nu), written to NetCDF.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter, allow_abbrev=False)
+    p.add_argument("--re", type=float, default=150.0, help="Reynolds number (> 0; benchmark: 50, 100, 150)")
+    p.add_argument("--scheme", choices=SCHEMES, default="recoupled", help="time stepping scheme")
+    p.add_argument("--particles", type=int, default=20000, help="approximate number of fluid particles (>= 500)")
+    p.add_argument("--t-end", type=float, default=8.0, help="end time [s] (> 0)")
+    p.add_argument("--c0", type=float, default=20.0, help="artificial sound speed (> 1)")
+    p.add_argument("--beta-t", type=float, default=0.25, help="time-step factor of eq. 28, in (0, 1]")
+    p.add_argument("--shifting", type=float, default=0.05, help="shifting coefficient of eq. 29 (>= 0)")
+    p.add_argument("--pressure", choices=("shepard", "linear"), default="shepard",
+                   help="wall-pressure evaluation for the force (sphsolver.forces)")
+    p.add_argument("--max-density-error", type=float, default=0.05,
+                   help="watchdog bound on |rho/rho0 - 1| (stops a diverging run), in (0, 1)")
+    p.add_argument("--sample-dt", type=float, default=0.01, help="C_D sampling interval [s]")
+    p.add_argument("--motion-file", type=Path, default=None,
+                   help="use this Motion_Body.dat instead of the Gaussian fit of the pulse")
+    p.add_argument("--reference-dir", type=Path, default=DEFAULT_REFERENCE,
+                   help="folder of the benchmark's Force_Re*.dat (only for the summary printed at the end)")
+    p.add_argument("--threads", type=int, default=1, help="Numba threads")
+    p.add_argument("--output", type=Path, required=True, help="NetCDF file to write (.nc)")
+    return p
+
+
+def validate(args):
+    errors = []
+
+    def bad(name, value, allowed):
+        errors.append(f"argument {name}: {value!r} is not allowed; allowed: {allowed}")
+
+    if not (args.re > 0 and math.isfinite(args.re)):
+        bad("--re", args.re, "a number > 0")
+    if args.particles < 500:
+        bad("--particles", args.particles, "an integer >= 500")
+    if not args.t_end > 0:
+        bad("--t-end", args.t_end, "a number > 0")
+    if not args.c0 > 1:
+        bad("--c0", args.c0, "a number > 1")
+    if not 0 < args.beta_t <= 1:
+        bad("--beta-t", args.beta_t, "a number in (0, 1]")
+    if not args.shifting >= 0:
+        bad("--shifting", args.shifting, "a number >= 0")
+    if not 0 < args.max_density_error < 1:
+        bad("--max-density-error", args.max_density_error, "a number in (0, 1)")
+    if not 0 < args.sample_dt <= args.t_end:
+        bad("--sample-dt", args.sample_dt, "a number in (0, --t-end]")
+    if args.threads < 1:
+        bad("--threads", args.threads, "an integer >= 1")
+    if args.output.suffix != ".nc":
+        bad("--output", str(args.output), "a file name ending in .nc")
+    if args.motion_file is not None and not args.motion_file.is_file():
+        bad("--motion-file", str(args.motion_file), "an existing Motion_Body.dat")
+    return errors
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    errors = validate(args)
+    if errors:
+        parser.error("\n  ".join(errors))
+    os.environ["NUMBA_NUM_THREADS"] = str(args.threads)  # read when numba is first imported
+    if str(REPO / "src") not in sys.path:
+        sys.path.insert(0, str(REPO / "src"))
+    from sphsolver import spheric6 as s6
+
+    print(f"SPHERIC test 6: Re = {args.re:g}, scheme {args.scheme}, ~{args.particles} particles, "
+          f"c0 = {args.c0:g}, t_end = {args.t_end:g} s -> {args.output}", flush=True)
+    ds = s6.run_case(re=args.re, scheme=args.scheme, particles=args.particles, t_end=args.t_end,
+                     c0=args.c0, sample_dt=args.sample_dt, beta_t=args.beta_t,
+                     shifting=args.shifting, pressure=args.pressure,
+                     max_density_error=args.max_density_error,
+                     motion_file=str(args.motion_file) if args.motion_file else None,
+                     progress=lambda s: print(s, flush=True), threads=args.threads)
+    s6.write(ds, args.output)
+    print(f"wrote {args.output}: {ds.attrs['steps']} steps, {ds.attrs['wall_time_s']:.1f} s wall, "
+          f"status {ds.attrs['status']}", flush=True)
+    ref_file = s6.reference_file(args.reference_dir, args.re)
+    if ref_file.is_file() and ds["time"].values[-1] >= s6.WINDOW[1] - s6.COVER_TOL:
+        m = s6.metrics(ds, s6.read_reference(args.reference_dir, args.re))
+        print("vs reference over t in [1.5, 8]: MAD {mad_percent:.2f} % (raw reference "
+              "{mad_raw_percent:.2f} %), noise {noise:.3f}, mean C_D {mean_cd:.3f} "
+              "(reference {mean_cd_reference:.3f})".format(**m), flush=True)
+    elif not ref_file.is_file():
+        print(f"(no reference file {ref_file}: comparison skipped)", flush=True)
+    return 0 if ds.attrs["status"] == "complete" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

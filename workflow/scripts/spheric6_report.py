@@ -1,0 +1,256 @@
+#!/usr/bin/env python
+"""Figures and table of the SPHERIC test 6 validation runs (paper Figs. 2 and 3).
+
+    python workflow/scripts/spheric6_report.py [--inputs results/validation/spheric6_*.nc]
+        [--reference-dir ../shared/reference/spheric6] [--output-dir results/validation]
+
+Writes into --output-dir:
+* spheric6_cd.png         C_D(t) per Reynolds number: reference, recoupled, standard
+                          (the runs with the most particles; like paper Fig. 2);
+* spheric6_resolution.png C_D(t) at Re = 150 (recoupled) for every particle count and c0;
+* spheric6_velocity.png   fluid speed |u| at the end of the runs (t = 8 s; paper Fig. 3),
+                          recoupled and standard at Re = 150;
+* spheric6_table.md/.csv  per run: MAD of total C_D from the reference over t in [1.5, 8]
+                          divided by the reference mean there (%), noise = RMS of
+                          C_D - its 0.1 s moving average, mean C_D and its viscous part,
+                          wall time (definitions: sphsolver.spheric6).
+The reference folder (the benchmark's Force_Re*.dat) is required.
+"""
+
+import argparse
+import glob
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+DEFAULT_REFERENCE = REPO.parent / "shared" / "reference" / "spheric6"
+COLOURS = {"recoupled": "tab:red", "standard": "tab:blue"}
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="spheric6_report.py", description=__doc__.split("\n")[0],
+                                formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("--inputs", nargs="*", type=Path, default=None,
+                   help="run files (default: <output-dir>/spheric6_*.nc)")
+    p.add_argument("--reference-dir", type=Path, default=DEFAULT_REFERENCE,
+                   help="folder holding the benchmark's Force_Re050/100/150.dat")
+    p.add_argument("--output-dir", type=Path, default=REPO / "results" / "validation")
+    return p
+
+
+def load_runs(paths):
+    import xarray as xr
+    runs = []
+    for path in paths:
+        with xr.open_dataset(path) as ds:
+            ds.load()
+            runs.append((Path(path), ds))
+    return runs
+
+
+def run_label(ds):
+    a = ds.attrs
+    return f"{a['scheme']}, {int(a['n_fluid'])} particles, c0 = {a['c0']:g}"
+
+
+def _short_status(status):
+    """'complete', or 'diverged at t = ... s: <reason>' without the particle details."""
+    import re
+    m = re.search(r"t = ([0-9.eE+-]+) s: (.*?)(?: \(fluid particle.*)?$", str(status))
+    if str(status).startswith("diverged") and m:
+        return f"diverged at t = {float(m.group(1)):.2f} s: {m.group(2)}"
+    return str(status)
+
+
+def table_rows(runs, refs, s6):
+    rows = []
+    for path, ds in runs:
+        a = ds.attrs
+        row = dict(file=path.name, re=float(a["re"]), scheme=a["scheme"],
+                   particles=int(a["n_fluid"]), dx=float(a["dx"]), c0=float(a["c0"]),
+                   shifting=float(a.get("shifting", float("nan"))),
+                   status=_short_status(a.get("status", "")),
+                   t_final=float(ds["time"].values[-1]), steps=int(a["steps"]),
+                   wall_time_s=float(a["wall_time_s"]))
+        ref = refs[int(round(a["re"]))]
+        try:
+            row.update(s6.metrics(ds, ref))
+        except ValueError:      # a run that stopped early: metrics over what it covers
+            t_hi = row["t_final"]
+            if t_hi > s6.WINDOW[0] + 0.3:
+                win = (s6.WINDOW[0], t_hi)
+                row.update(s6.metrics(ds, ref, win))
+                row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
+        rows.append(row)
+    rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"]))
+    return rows
+
+
+COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "particles", "{:d}"),
+           ("c0", "c0", "{:g}"), ("mad_percent", "MAD C_D [%]", "{:.1f}"),
+           ("mad_raw_percent", "MAD vs raw ref [%]", "{:.1f}"),
+           ("mad_lowpass_percent", "MAD of 0.5 s avg [%]", "{:.1f}"), ("noise", "noise", "{:.3f}"),
+           ("mean_cd", "mean C_D", "{:.3f}"), ("mean_cd_reference", "ref mean", "{:.3f}"),
+           ("mean_cd_viscous", "mean C_D,v", "{:.3f}"),
+           ("mean_cd_viscous_reference", "ref C_D,v", "{:.3f}"),
+           ("wall_time_s", "wall time [s]", "{:.0f}"), ("steps", "steps", "{:d}"),
+           ("status", "status", "{}")]
+
+
+def write_tables(rows, refs, s6, out_dir):
+    import csv
+    keys = ["file", "re", "scheme", "particles", "dx", "c0", "shifting", "mad_percent",
+            "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "mean_cd", "mean_cd_reference",
+            "mean_cd_viscous", "mean_cd_viscous_reference", "wall_time_s", "steps", "t_final",
+            "status"]
+    with open(out_dir / "spheric6_table.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in keys})
+    lines = ["# SPHERIC test 6: drag coefficient against the benchmark reference", "",
+             "Window t in [1.5, 8] s. MAD = mean |C_D - C_D,ref| / mean C_D,ref, the reference "
+             "smoothed by a centred 0.1 s moving average (its wiggles are numerical); "
+             "'vs raw ref' uses the raw records. noise = RMS of (C_D - its 0.1 s moving "
+             "average). 'MAD of 0.5 s avg': MAD of the 0.5 s moving average of C_D (bias and "
+             "slow drift only). Reference noise by the same measure: "
+             + ", ".join(f"Re {re}: {s6.noise(r['t'], r['cd']):.3f}" for re, r in sorted(refs.items()))
+             + ".", "",
+             "| " + " | ".join(c[1] for c in COLUMNS) + " |",
+             "|" + "|".join("---" for _ in COLUMNS) + "|"]
+    for r in rows:
+        cells = []
+        for key, _, fmt in COLUMNS:
+            v = r.get(key, "")
+            try:
+                cells.append(fmt.format(v) if v != "" else "")
+            except (ValueError, TypeError):
+                cells.append(str(v))
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    (out_dir / "spheric6_table.md").write_text("\n".join(lines) + "\n")
+
+
+def plot_cd(runs, refs, s6, out_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    res = sorted(refs)
+    fig, axes = plt.subplots(len(res), 1, figsize=(9, 2.8 * len(res)), sharex=True, squeeze=False)
+    for ax, re in zip(axes[:, 0], res):
+        ref = refs[re]
+        ax.plot(ref["t"], ref["cd"], "k-", lw=1.2, label="reference (SPHERIC, FD)")
+        for scheme in ("recoupled", "standard"):
+            cand = [(p, d) for p, d in runs if int(round(d.attrs["re"])) == re
+                    and d.attrs["scheme"] == scheme]
+            if not cand:
+                continue
+            best = max(cand, key=lambda pd: (pd[1].attrs["n_fluid"], pd[1]["time"].values[-1]))
+            d = best[1]
+            ax.plot(d["time"], d["cd"], "-", color=COLOURS[scheme], lw=0.7,
+                    label=run_label(d))
+        ax.set_ylim(-1, 10)
+        ax.set_ylabel("$C_D$")
+        ax.set_title(f"Re = {re}", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(out_dir / "spheric6_cd.png", dpi=130)
+    plt.close(fig)
+
+
+def plot_resolution(runs, refs, s6, out_dir, re=150):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cand = [(p, d) for p, d in runs if int(round(d.attrs["re"])) == re
+            and d.attrs["scheme"] == "recoupled"]
+    if not cand or re not in refs:
+        return
+    cand.sort(key=lambda pd: (pd[1].attrs["n_fluid"], pd[1].attrs["c0"]))
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    ref = refs[re]
+    ax.plot(ref["t"], ref["cd"], "k-", lw=1.4, label="reference")
+    for _, d in cand:
+        t = d["time"].values
+        ax.plot(t, s6.moving_average(t, d["cd"].values), lw=0.9,
+                label=run_label(d) + " (0.1 s moving average)")
+    ax.set_ylim(-1, 10)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("$C_D$")
+    ax.set_title(f"Re = {re}, recoupled: resolution and sound speed", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out_dir / "spheric6_resolution.png", dpi=130)
+    plt.close(fig)
+
+
+def plot_velocity(runs, out_dir, re=150):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    panels = []
+    for scheme in ("recoupled", "standard"):
+        cand = [d for _, d in runs if int(round(d.attrs["re"])) == re
+                and d.attrs["scheme"] == scheme and "snapshot_x" in d]
+        if cand:
+            panels.append(max(cand, key=lambda d: (d.attrs["n_fluid"], d["time"].values[-1])))
+    if not panels:
+        return
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.9 * len(panels)), squeeze=False)
+    for ax, d in zip(axes[:, 0], panels):
+        x, y = d["snapshot_x"].values, d["snapshot_y"].values
+        sp = np.hypot(d["snapshot_u"].values, d["snapshot_v"].values)
+        dx = float(d.attrs["dx"])
+        sc = ax.scatter(x, y, c=sp, s=(72.0 * dx * 0.9 * 2.2) ** 2 / 4, marker="s",
+                        cmap="jet", vmin=0.0, vmax=1.6, linewidths=0)
+        cx = float(d["body_x"].values[-1])
+        L = float(d.attrs["L"])
+        ax.add_patch(plt.Rectangle((cx - L / 2, d.attrs["square_y0"]), L, L, color="0.3"))
+        ax.set_xlim(0, d.attrs["box_x"])
+        ax.set_ylim(0, d.attrs["box_y"])
+        ax.set_aspect("equal")
+        ax.set_title(f"|u| at t = {float(d['snapshot_time']):.2f} s, Re = {re}, {run_label(d)}",
+                     fontsize=9)
+        fig.colorbar(sc, ax=ax, label="|u| [m/s]", shrink=0.9)
+    fig.tight_layout()
+    fig.savefig(out_dir / "spheric6_velocity.png", dpi=130)
+    plt.close(fig)
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    if not args.reference_dir.is_dir():
+        print(f"spheric6_report.py: error: reference folder {args.reference_dir} not found. "
+              "The SPHERIC test 6 reference (Force_Re050/100/150.dat) is published with the "
+              "SPHERIC validation tests (test 6); pass its folder with --reference-dir.",
+              file=sys.stderr)
+        return 2
+    if str(REPO / "src") not in sys.path:
+        sys.path.insert(0, str(REPO / "src"))
+    from sphsolver import spheric6 as s6
+    paths = args.inputs or sorted(Path(p) for p in glob.glob(str(args.output_dir / "spheric6_*.nc")))
+    if not paths:
+        print(f"spheric6_report.py: error: no run files (looked for "
+              f"{args.output_dir}/spheric6_*.nc)", file=sys.stderr)
+        return 2
+    runs = load_runs(paths)
+    refs = {}
+    for _, d in runs:
+        re = int(round(d.attrs["re"]))
+        if re not in refs:
+            refs[re] = s6.read_reference(args.reference_dir, re)
+    args.output_dir.mkdir(parents=True, exist_ok=True)
+    rows = table_rows(runs, refs, s6)
+    write_tables(rows, refs, s6, args.output_dir)
+    plot_cd(runs, refs, s6, args.output_dir)
+    plot_resolution(runs, refs, s6, args.output_dir)
+    plot_velocity(runs, args.output_dir)
+    print((args.output_dir / "spheric6_table.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
