@@ -28,11 +28,13 @@ def load(paths, revolution):
             rev = ds["revolution"].values
             D = float(np.interp(min(revolution, rev[-1]), rev, ds["mixing_index"].values))
             a = ds.attrs
+            # a case that ran longer than the front's revolution: its cost up to it
+            share = min(revolution, rev[-1]) / rev[-1]
             rows.append(dict(case=str(p).split("/")[-1][:-3], particles=int(a["particles"]),
                              n_fluid=int(a["n_fluid_particles"]), scheme=a["scheme"],
-                             beta_t=float(a["beta_t"]), D=D, steps=int(a["steps"]),
+                             beta_t=float(a["beta_t"]), D=D, steps=int(round(a["steps"] * share)),
                              n_total=int(a["n_total_particles"]),
-                             measured_wall_s=float(a["wall_time_s"])))
+                             measured_wall_s=float(a["wall_time_s"]) * share))
     return pd.DataFrame(rows)
 
 
