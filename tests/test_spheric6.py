@@ -22,8 +22,8 @@ the reference mean; definitions in ``sphsolver.spheric6``):
 (full window [1.5, 8]: results/validation/spheric6_table.md).  The bound
 MAD < 50 % sits above the coarse value (37 %) with room for the run-to-run
 spread of this unsteady flow under small perturbations (c0 = 19.9 or
-beta_t = 0.24 instead of 20 and 0.25: MAD_SPREAD_NOTE) and well below the
-100 % of a vanishing or sign-flipped force.  The test also checks:
+beta_t = 0.24 instead of 20 and 0.25 give 38.2 and 42.2 %, noise up to 0.61)
+and well below the 100 % of a vanishing or sign-flipped force.  The test also checks:
 
 * C_D = 0 at t = 0 (fluid at rest, p = 0) and |C_D| < 0.05 for t <= 0.05
   (reference < 0.02);

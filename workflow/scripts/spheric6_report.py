@@ -7,7 +7,8 @@
 Writes into --output-dir:
 * spheric6_cd.png         C_D(t) per Reynolds number: reference, recoupled, standard
                           (the runs with the most particles; like paper Fig. 2);
-* spheric6_resolution.png C_D(t) at Re = 150 (recoupled) for every particle count and c0;
+* spheric6_resolution.png C_D(t) at Re = 150 (recoupled) for every particle count and c0
+                          (0.5 s moving averages: the slow part of the deviation);
 * spheric6_velocity.png   fluid speed |u| at the end of the runs (t = 8 s; paper Fig. 3),
                           recoupled and standard at Re = 150;
 * spheric6_table.md/.csv  per run: MAD of total C_D from the reference over t in [1.5, 8]
@@ -69,6 +70,7 @@ def table_rows(runs, refs, s6):
         row = dict(file=path.name, re=float(a["re"]), scheme=a["scheme"],
                    particles=int(a["n_fluid"]), dx=float(a["dx"]), c0=float(a["c0"]),
                    shifting=float(a.get("shifting", float("nan"))),
+                   watchdog=float(a.get("option_max_density_error", 0.05)),
                    status=_short_status(a.get("status", "")),
                    t_final=float(ds["time"].values[-1]), steps=int(a["steps"]),
                    wall_time_s=float(a["wall_time_s"]))
@@ -82,12 +84,13 @@ def table_rows(runs, refs, s6):
                 row.update(s6.metrics(ds, ref, win))
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
         rows.append(row)
-    rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"]))
+    rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["watchdog"]))
     return rows
 
 
 COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "particles", "{:d}"),
-           ("c0", "c0", "{:g}"), ("mad_percent", "MAD C_D [%]", "{:.1f}"),
+           ("c0", "c0", "{:g}"), ("watchdog", "watchdog", "{:g}"),
+           ("mad_percent", "MAD C_D [%]", "{:.1f}"),
            ("mad_raw_percent", "MAD vs raw ref [%]", "{:.1f}"),
            ("mad_lowpass_percent", "MAD of 0.5 s avg [%]", "{:.1f}"), ("noise", "noise", "{:.3f}"),
            ("mean_cd", "mean C_D", "{:.3f}"), ("mean_cd_reference", "ref mean", "{:.3f}"),
@@ -99,7 +102,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
 
 def write_tables(rows, refs, s6, out_dir):
     import csv
-    keys = ["file", "re", "scheme", "particles", "dx", "c0", "shifting", "mad_percent",
+    keys = ["file", "re", "scheme", "particles", "dx", "c0", "shifting", "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "mean_cd", "mean_cd_reference",
             "mean_cd_viscous", "mean_cd_viscous_reference", "wall_time_s", "steps", "t_final",
             "status"]
@@ -112,7 +115,7 @@ def write_tables(rows, refs, s6, out_dir):
              "Window t in [1.5, 8] s. MAD = mean |C_D - C_D,ref| / mean C_D,ref, the reference "
              "smoothed by a centred 0.1 s moving average (its wiggles are numerical); "
              "'vs raw ref' uses the raw records. noise = RMS of (C_D - its 0.1 s moving "
-             "average). 'MAD of 0.5 s avg': MAD of the 0.5 s moving average of C_D (bias and "
+             "average). watchdog: the run's bound on |rho/rho0 - 1|. 'MAD of 0.5 s avg': MAD of the 0.5 s moving average of C_D (bias and "
              "slow drift only). Reference noise by the same measure: "
              + ", ".join(f"Re {re}: {s6.noise(r['t'], r['cd']):.3f}" for re, r in sorted(refs.items()))
              + ".", "",
@@ -173,12 +176,13 @@ def plot_resolution(runs, refs, s6, out_dir, re=150):
     ax.plot(ref["t"], ref["cd"], "k-", lw=1.4, label="reference")
     for _, d in cand:
         t = d["time"].values
-        ax.plot(t, s6.moving_average(t, d["cd"].values), lw=0.9,
-                label=run_label(d) + " (0.1 s moving average)")
+        ax.plot(t, s6.moving_average(t, d["cd"].values, s6.LOWPASS), lw=1.0,
+                label=run_label(d))
     ax.set_ylim(-1, 10)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("$C_D$")
-    ax.set_title(f"Re = {re}, recoupled: resolution and sound speed", fontsize=10)
+    ax.set_title(f"Re = {re}, recoupled: resolution and sound speed "
+                 f"({s6.LOWPASS:g} s moving averages of C_D)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
