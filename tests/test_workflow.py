@@ -122,7 +122,12 @@ def test_run_case_validation_function():
     args = rc.build_parser().parse_args(GOOD + ["--output", "x.nc"])
     assert rc.validate_args(args) == []
     assert args.particles == 6200 and args.revolutions == 15 and args.sc == 1000
-    assert args.beta_t == 0.25 and args.shifting == 0.05 and args.samples_per_revolution == 20
+    # by hand the defaults are the workflow's, so one call reproduces a Snakemake case
+    import yaml
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    assert args.beta_t == cfg["beta_t"] and args.shifting == cfg["shifting"]
+    assert args.samples_per_revolution == cfg["samples_per_revolution"]
+    assert args.conservative_diffusion is True
     args.re, args.particles, args.output = -1.0, 10, Path("x.txt")
     errors = rc.validate_args(args)
     assert any("--re" in e for e in errors)
