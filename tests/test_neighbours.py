@@ -147,7 +147,8 @@ def test_random_matches_brute_force(seed, lo, hi, n, h):
     rng = np.random.default_rng(seed)
     x = rng.uniform(lo[0], hi[0], n)
     y = rng.uniform(lo[1], hi[1], n)
-    check_against_brute_force(x, y, h, lo, hi, min_pairs=5 * n)
+    nl, got = check_against_brute_force(x, y, h, lo, hi, min_pairs=5 * n)
+    assert nl.start[-1] == got["i"].size  # the CSR holds every brute-force pair once
 
 
 @pytest.mark.parametrize("seed", [0, 1])
@@ -156,7 +157,8 @@ def test_particles_outside_domain_go_to_edge_cells(seed):
     h = 0.1
     x = rng.uniform(-0.5, 1.5, 1200)
     y = rng.uniform(-0.3, 1.3, 1200)
-    check_against_brute_force(x, y, h, (0.0, 0.0), (1.0, 1.0), min_pairs=5000)
+    nl, got = check_against_brute_force(x, y, h, (0.0, 0.0), (1.0, 1.0), min_pairs=5000)
+    assert nl.start[-1] == got["i"].size  # particles outside the box are not lost
 
 
 # ---------------------------------------------------------------- lattices on cell edges
