@@ -26,7 +26,7 @@ import math
 import numba as nb
 import numpy as np
 
-from .kernel import wendland_dwdr, wendland_w
+from .kernel import wendland_w_f
 
 
 class NeighbourList:
@@ -122,7 +122,7 @@ def _candidates(x, y, nfluid, lo, hi, periodic, hs, cap):
     """Search pass: neighbours within hs (cells of size hs) into fixed-width buffers.
 
     Boundary-boundary pairs are skipped; the support radius and visibility are
-    applied by :func:`_count` and :func:`_fill`, every step.
+    applied by :func:`_accept` and :func:`_fill`, every step.
     """
     n = x.size
     ncx, ncy, cell, cstart, order = _cells(x, y, lo, hi, hs)
@@ -130,7 +130,7 @@ def _candidates(x, y, nfluid, lo, hi, periodic, hs, cap):
     py = hi[1] - lo[1]
     h2 = hs * hs
     cnt = np.zeros(n, np.int64)
-    buf = np.empty((n, cap), np.int64)
+    buf = np.empty((n, cap), np.int32)
     for i in nb.prange(n):
         cx = cell[i] % ncx
         cy = cell[i] // ncx
@@ -151,18 +151,16 @@ def _candidates(x, y, nfluid, lo, hi, periodic, hs, cap):
                     if j == i or (i >= nfluid and j >= nfluid):
                         continue
                     rx, ry = _min_image(xi - x[j], yi - y[j], px, py, periodic)
-                    if rx * rx + ry * ry >= h2:
-                        continue
-                    if k < cap:
-                        buf[i, k] = j
-                    k += 1
+                    # branch-free (the distance test fails at random)
+                    buf[i, min(k, cap - 1)] = j
+                    k += rx * rx + ry * ry < h2
         cnt[i] = k
     return cnt, buf
 
 
 @nb.njit(cache=True, parallel=True)
-def _count(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cnt, buf, start):
-    """CSR offsets: candidates within h and visible, per particle."""
+def _accept(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cnt, buf, acc, start):
+    """Per particle, the candidates within h and visible into acc; CSR offsets."""
     n = x.size
     px = hi[0] - lo[0]
     py = hi[1] - lo[1]
@@ -172,42 +170,43 @@ def _count(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cnt, buf, s
         for m in range(cnt[i]):
             j = buf[i, m]
             rx, ry = _min_image(x[i] - x[j], y[i] - y[j], px, py, periodic)
-            if rx * rx + ry * ry < h2 and _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
-                k += 1
+            ok = rx * rx + ry * ry < h2
+            if i >= nfluid or j >= nfluid:
+                ok = ok and _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol)
+            # branch-free: a distance test that fails at random would mispredict
+            acc[i, k] = j
+            k += ok
         start[i + 1] = k
     for i in range(n):
         start[i + 1] += start[i]
 
 
 @nb.njit(cache=True, parallel=True)
-def _fill(x, y, nfluid, bnx, bny, bdepth, lo, hi, periodic, h, tol, cnt, buf, start,
-          jj, rxa, rya, ra, wa, gxa, gya):
-    """CSR arrays: r_ij, |r_ij|, W_ij and grad_i W_ij of the accepted candidates."""
+def _fill(x, y, lo, hi, periodic, h, acc, start, jj, rxa, rya, ra, wa, gxa, gya):
+    """CSR arrays: r_ij, |r_ij|, W_ij and grad_i W_ij of the accepted pairs.
+
+    A second pass over the accepted pairs only: without the branch on the
+    distance it runs at twice the speed of one pass that tests and fills.
+    """
     n = x.size
     px = hi[0] - lo[0]
     py = hi[1] - lo[1]
-    h2 = h * h
+    inv_h = 1.0 / h
+    w0 = 7.0 / (math.pi * h * h)
     for i in nb.prange(n):
         q = start[i]
-        for m in range(cnt[i]):
-            j = buf[i, m]
+        for m in range(start[i + 1] - q):
+            j = acc[i, m]
             rx, ry = _min_image(x[i] - x[j], y[i] - y[j], px, py, periodic)
-            r2 = rx * rx + ry * ry
-            if r2 >= h2 or not _visible(i, j, rx, ry, nfluid, bnx, bny, bdepth, tol):
-                continue
-            r = math.sqrt(r2)
+            r = math.sqrt(rx * rx + ry * ry)
+            w, f = wendland_w_f(r, inv_h, w0)
             jj[q] = j
             rxa[q] = rx
             rya[q] = ry
             ra[q] = r
-            wa[q] = wendland_w(r, h)
-            if r > 0.0:
-                dw = wendland_dwdr(r, h) / r
-                gxa[q] = dw * rx
-                gya[q] = dw * ry
-            else:  # coincident particles: no direction, no force
-                gxa[q] = 0.0
-                gya[q] = 0.0
+            wa[q] = w
+            gxa[q] = f * rx   # zero for coincident particles: no direction, no force
+            gya[q] = f * ry
             q += 1
 
 
@@ -249,6 +248,7 @@ class NeighbourSearch:
         self.searches = 0
         self._ref = None
         self._store = None
+        self._acc = None
 
     def _search(self, x, y, nfluid):
         hs = self.h + self.skin
@@ -275,18 +275,19 @@ class NeighbourSearch:
                 > self.skin):
             self._search(x, y, nfluid)
         cnt, buf = self._cand
-        args = (x, y, nfluid, np.asarray(bnx, np.float64), np.asarray(bny, np.float64),
-                np.asarray(bdepth, np.float64), self.lo, self.hi, self.per, self.h, self.tol,
-                cnt, buf)
+        if self._acc is None or self._acc.shape != buf.shape:
+            self._acc = np.empty(buf.shape, np.int32)
         start = np.zeros(n + 1, np.int64)
-        _count(*args, start)
+        _accept(x, y, nfluid, np.asarray(bnx, np.float64), np.asarray(bny, np.float64),
+                np.asarray(bdepth, np.float64), self.lo, self.hi, self.per, self.h, self.tol,
+                cnt, buf, self._acc, start)
         m = int(start[-1])
         # reuse storage: fresh multi-MB arrays every step cost as much as the
         # search itself (page faults on first touch)
         if self._store is None or self._store[0].size < m:
             cap = int(1.2 * m) + 16
-            self._store = (np.empty(cap, np.int64),) + tuple(np.empty(cap) for _ in range(6))
-        _fill(*args, start, *self._store)
+            self._store = (np.empty(cap, np.int32),) + tuple(np.empty(cap) for _ in range(6))
+        _fill(x, y, self.lo, self.hi, self.per, self.h, self._acc, start, *self._store)
         return NeighbourList(start, *(a[:m] for a in self._store))
 
 

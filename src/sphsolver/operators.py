@@ -19,8 +19,13 @@ import numpy as np
 # relative determinant below which a correction matrix counts as singular
 SINGULAR_TOL = 1e-6
 
+# LLVM may reorder and fuse the pair sums (about 1.5x faster); no finite-math
+# assumption, so the singular-matrix tests and NaN propagation are unchanged.
+# A row's sum still has one fixed order per build: results do not depend on
+# the thread count, but can differ in the last bits from one CPU to another.
+FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
-@nb.njit(cache=True, parallel=True)
+
 def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
     """Bonet-Lok matrix B (eq. 6) and Fatehi-Manzari Laplacian tensor B^ (eq. 9).
 
@@ -33,25 +38,43 @@ def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
     equivalent to paper eq. 9 up to the index naming.)
     Returns B as (nf, 4) = [B11, B12, B21, B22] and B^ as (nf, 3) = [B11, B12, B22].
     """
+    B, Bh, _, _ = corrections(nf, start, nbr, rx, ry, r, np.zeros_like(r), gx, gy, V)
+    return B, Bh
+
+
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
+def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V):
+    """B and B^ of :func:`correction_tensors`, E_i = sum_j c_ij e_ij and the
+    shifting vector R_i = sum_j V_j r_ij W_ij (eq. 29, see :mod:`.shifting`).
+
+    c_ij = V_j B^_i : (e_ij (x) dW_ij) is the pair coefficient of the Laplacian
+    (eq. 8), so E_i = B^_i : A_i with A_abk = sum_j V_j e_a dW_b e_k; E lets
+    :func:`gradient_laplacian` compute the Laplacian in the gradient's pass.
+    One pass over the pairs with scalar accumulators; the symmetric parts of
+    the (a, b) index pairs are summed directly (B^ is symmetric).
+    """
     B = np.empty((nf, 4))
     Bh = np.empty((nf, 3))
+    E = np.empty((nf, 2))
+    R = np.empty((nf, 2))
     for i in nb.prange(nf):
         m11 = m12 = m21 = m22 = 0.0
-        # A_ab,k = sum V e_a dW_b e_k  stored for (a, b) in 11,12,21,22 and k
-        A = np.zeros((4, 2))
-        # C_cd,l = sum V r_c r_d dW_l for cd in 11,12,22
-        Cm = np.zeros((3, 2))
-        # G_ab,cd = sum V r e_a dW_b e_c e_d
-        G = np.zeros((4, 3))
+        rsx = rsy = 0.0
+        # A_ab,k for ab = 11, (12 + 21), 22 and k = x, y
+        a1x = a1y = asx = asy = a2x = a2y = 0.0
+        # C_cd,l = sum V r_c r_d dW_l for cd = 11, 12, 22
+        c1x = c1y = csx = csy = c2x = c2y = 0.0
+        # G_ab,cd = sum V r e_a dW_b e_c e_d, ab as for A
+        g11 = g1s = g12 = gs1 = gss = gs2 = g21 = g2s = g22 = 0.0
         for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            vj = V[j]
+            rr = r[k]
+            vj = V[nbr[k]]
             x_ = rx[k]
             y_ = ry[k]
-            rr = r[k]
-            if rr <= 0.0:
-                continue
-            inv = 1.0 / rr
+            rsx += vj * w[k] * x_
+            rsy += vj * w[k] * y_
+            # a select, not a branch: lets LLVM vectorise (coincident pairs add 0)
+            inv = 1.0 / rr if rr > 0.0 else 0.0
             ex = x_ * inv
             ey = y_ * inv
             wx = vj * gx[k]
@@ -60,21 +83,36 @@ def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
             m12 += x_ * wy
             m21 += y_ * wx
             m22 += y_ * wy
-            e = (ex, ey)
-            w = (wx, wy)
-            ee = (ex * ex, ex * ey, ey * ey)
-            rrr = (x_ * x_, x_ * y_, y_ * y_)
-            for a in range(2):
-                for b in range(2):
-                    ab = 2 * a + b
-                    eadb = e[a] * w[b]
-                    A[ab, 0] += eadb * ex
-                    A[ab, 1] += eadb * ey
-                    for cd in range(3):
-                        G[ab, cd] += rr * eadb * ee[cd]
-            for cd in range(3):
-                Cm[cd, 0] += rrr[cd] * wx
-                Cm[cd, 1] += rrr[cd] * wy
+            e1 = ex * wx
+            es = ex * wy + ey * wx
+            e2 = ey * wy
+            a1x += e1 * ex
+            a1y += e1 * ey
+            asx += es * ex
+            asy += es * ey
+            a2x += e2 * ex
+            a2y += e2 * ey
+            qxx = rr * ex * ex
+            qxy = rr * ex * ey
+            qyy = rr * ey * ey
+            g11 += e1 * qxx
+            g1s += e1 * qxy
+            g12 += e1 * qyy
+            gs1 += es * qxx
+            gss += es * qxy
+            gs2 += es * qyy
+            g21 += e2 * qxx
+            g2s += e2 * qxy
+            g22 += e2 * qyy
+            xx = x_ * x_
+            xy = x_ * y_
+            yy = y_ * y_
+            c1x += xx * wx
+            c1y += xx * wy
+            csx += xy * wx
+            csy += xy * wy
+            c2x += yy * wx
+            c2y += yy * wy
         # B = -M^-1
         det = m11 * m22 - m12 * m21
         scale = 0.5 * (abs(m11) + abs(m22))
@@ -89,41 +127,170 @@ def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
         B[i, 1] = b12
         B[i, 2] = b21
         B[i, 3] = b22
-        # F_ab,cd = G_ab,cd + A_ab,k B_kl C_cd,l
-        F = np.empty((4, 3))
-        for ab in range(4):
-            for cd in range(3):
-                s = G[ab, cd]
-                s += A[ab, 0] * (b11 * Cm[cd, 0] + b12 * Cm[cd, 1])
-                s += A[ab, 1] * (b21 * Cm[cd, 0] + b22 * Cm[cd, 1])
-                F[ab, cd] = s
+        # F_ab,cd = G_ab,cd + A_ab,k B_kl C_cd,l; with (B C)_k,cd = B_kl C_cd,l
+        p1x = b11 * c1x + b12 * c1y
+        p1y = b21 * c1x + b22 * c1y
+        psx = b11 * csx + b12 * csy
+        psy = b21 * csx + b22 * csy
+        p2x = b11 * c2x + b12 * c2y
+        p2y = b21 * c2x + b22 * c2y
         # unknowns (Bh11, Bh12, Bh22): row cd, columns F_11, F_12 + F_21, F_22
-        a11 = F[0, 0]; a12 = F[1, 0] + F[2, 0]; a13 = F[3, 0]
-        a21 = F[0, 1]; a22 = F[1, 1] + F[2, 1]; a23 = F[3, 1]
-        a31 = F[0, 2]; a32 = F[1, 2] + F[2, 2]; a33 = F[3, 2]
+        a11 = g11 + a1x * p1x + a1y * p1y
+        a12 = gs1 + asx * p1x + asy * p1y
+        a13 = g21 + a2x * p1x + a2y * p1y
+        a21 = g1s + a1x * psx + a1y * psy
+        a22 = gss + asx * psx + asy * psy
+        a23 = g2s + a2x * psx + a2y * psy
+        a31 = g12 + a1x * p2x + a1y * p2y
+        a32 = gs2 + asx * p2x + asy * p2y
+        a33 = g22 + a2x * p2x + a2y * p2y
         d3 = (a11 * (a22 * a33 - a23 * a32) - a12 * (a21 * a33 - a23 * a31)
               + a13 * (a21 * a32 - a22 * a31))
         sc3 = (abs(a11) + abs(a22) + abs(a33)) / 3.0
         if sc3 > 0.0 and abs(d3) > SINGULAR_TOL * sc3 * sc3 * sc3:
             # Cramer's rule, right side (-1, 0, -1)
             r1, r2, r3 = -1.0, 0.0, -1.0
-            x1 = (r1 * (a22 * a33 - a23 * a32) - a12 * (r2 * a33 - a23 * r3)
-                  + a13 * (r2 * a32 - a22 * r3)) / d3
-            x2 = (a11 * (r2 * a33 - a23 * r3) - r1 * (a21 * a33 - a23 * a31)
-                  + a13 * (a21 * r3 - r2 * a31)) / d3
-            x3 = (a11 * (a22 * r3 - r2 * a32) - a12 * (a21 * r3 - r2 * a31)
-                  + r1 * (a21 * a32 - a22 * a31)) / d3
-            Bh[i, 0] = x1
-            Bh[i, 1] = x2
-            Bh[i, 2] = x3
+            h11 = (r1 * (a22 * a33 - a23 * a32) - a12 * (r2 * a33 - a23 * r3)
+                   + a13 * (r2 * a32 - a22 * r3)) / d3
+            h12 = (a11 * (r2 * a33 - a23 * r3) - r1 * (a21 * a33 - a23 * a31)
+                   + a13 * (a21 * r3 - r2 * a31)) / d3
+            h22 = (a11 * (a22 * r3 - r2 * a32) - a12 * (a21 * r3 - r2 * a31)
+                   + r1 * (a21 * a32 - a22 * a31)) / d3
         else:
-            Bh[i, 0] = 1.0
-            Bh[i, 1] = 0.0
-            Bh[i, 2] = 1.0
-    return B, Bh
+            h11, h12, h22 = 1.0, 0.0, 1.0
+        Bh[i, 0] = h11
+        Bh[i, 1] = h12
+        Bh[i, 2] = h22
+        E[i, 0] = h11 * a1x + h12 * asx + h22 * a2x
+        E[i, 1] = h11 * a1y + h12 * asy + h22 * a2y
+        R[i, 0] = rsx
+        R[i, 1] = rsy
+    return B, Bh, E, R
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
+def laplacian_e(nf, start, nbr, rx, ry, r, gx, gy, V, Bh):
+    """E_i = sum_j c_ij e_ij for a given B^ (as :func:`corrections` returns it)."""
+    E = np.zeros((nf, 2))
+    for i in nb.prange(nf):
+        h11 = Bh[i, 0]; h12 = Bh[i, 1]; h22 = Bh[i, 2]
+        sx = 0.0
+        sy = 0.0
+        for k in range(start[i], start[i + 1]):
+            rr = r[k]
+            if rr <= 0.0:
+                continue
+            vj = V[nbr[k]]
+            ex = rx[k] / rr
+            ey = ry[k] / rr
+            wx = vj * gx[k]
+            wy = vj * gy[k]
+            c = h11 * ex * wx + h12 * (ex * wy + ey * wx) + h22 * ey * wy
+            sx += c * ex
+            sy += c * ey
+        E[i, 0] = sx
+        E[i, 1] = sy
+    return E
+
+
+MAX_FUSED = 4  # fields that gradient_laplacian handles in one pass
+
+
+def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc):
+    """Corrected gradient (eq. 4) and Fatehi-Manzari Laplacian (eq. 8) in one pass.
+
+    The Laplacian's gradient term is constant over j:
+        lap f_i = 2 [ sum_j c_ij (f_i - f_j) / |r_ij| - E_i . grad f_i ],
+    c_ij = V_j B^_i : (e_ij (x) dW_ij) and E_i from :func:`corrections`, so one
+    pass over the pairs gives both (the same sums as :func:`gradient` then
+    :func:`laplacian`, in another order).  f: (nfield, n), nfield <= 4; returns
+    grad (nfield, nf, 2) and lap (nfield, nf), and the conservative Laplacian
+    (:func:`laplacian_conservative`, with masses m and densities rho) of the
+    rows of fc (nc, n), nc <= 1, as lapc (nc, nf).
+    """
+    if not 1 <= f.shape[0] <= MAX_FUSED or fc.shape[0] > 1:
+        raise ValueError(f"gradient_laplacian: 1-{MAX_FUSED} fields and at most one "
+                         f"conservative field, got {f.shape[0]} and {fc.shape[0]}")
+    grad = np.zeros((f.shape[0], nf, 2))
+    lap = np.zeros((f.shape[0], nf))
+    lapc = np.zeros((fc.shape[0], nf))
+    _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
+                        grad, lap, lapc)
+    return grad, lap, lapc
+
+
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
+def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
+                        grad, lap, lapc):
+    # scalar accumulators for up to four fields: twice as fast as summing
+    # into the output arrays (the field count is loop-invariant, so its
+    # branches cost nothing)
+    nfield = f.shape[0]
+    nc = fc.shape[0]
+    for i in nb.prange(nf):
+        h11 = Bh[i, 0]; h12 = Bh[i, 1]; h22 = Bh[i, 2]
+        s0x = s0y = s0l = s1x = s1y = s1l = s2x = s2y = s2l = s3x = s3y = s3l = sc = 0.0
+        f0 = f[0, i]
+        f1 = f[1, i] if nfield > 1 else 0.0
+        f2 = f[2, i] if nfield > 2 else 0.0
+        f3 = f[3, i] if nfield > 3 else 0.0
+        fci = fc[0, i] if nc else 0.0
+        rhoi = rho[i]
+        for k in range(start[i], start[i + 1]):
+            rr = r[k]
+            j = nbr[k]
+            vj = V[j]
+            # a select, not a branch: lets LLVM vectorise (coincident pairs add 0)
+            inv = 1.0 / rr if rr > 0.0 else 0.0
+            ex = rx[k] * inv
+            ey = ry[k] * inv
+            wx = vj * gx[k]
+            wy = vj * gy[k]
+            cinv = (h11 * ex * wx + h12 * (ex * wy + ey * wx) + h22 * ey * wy) * inv
+            d = f[0, j] - f0
+            s0x += d * wx
+            s0y += d * wy
+            s0l -= cinv * d
+            if nfield > 1:
+                d = f[1, j] - f1
+                s1x += d * wx
+                s1y += d * wy
+                s1l -= cinv * d
+            if nfield > 2:
+                d = f[2, j] - f2
+                s2x += d * wx
+                s2y += d * wy
+                s2l -= cinv * d
+            if nfield > 3:
+                d = f[3, j] - f3
+                s3x += d * wx
+                s3y += d * wy
+                s3l -= cinv * d
+            if nc and j < nf:
+                # conservative form: 4 m_j / (rho_i + rho_j) (r . dW) / r^2 (f_i - f_j)
+                c = 4.0 * m[j] / (rhoi + rho[j]) * (rx[k] * gx[k] + ry[k] * gy[k]) * inv * inv
+                sc += c * (fci - fc[0, j])
+        b11 = B[i, 0]; b12 = B[i, 1]; b21 = B[i, 2]; b22 = B[i, 3]
+        e1 = E[i, 0]; e2 = E[i, 1]
+        for q in range(nfield):
+            if q == 0:
+                sx, sy, sl = s0x, s0y, s0l
+            elif q == 1:
+                sx, sy, sl = s1x, s1y, s1l
+            elif q == 2:
+                sx, sy, sl = s2x, s2y, s2l
+            else:
+                sx, sy, sl = s3x, s3y, s3l
+            gfx = b11 * sx + b12 * sy
+            gfy = b21 * sx + b22 * sy
+            grad[q, i, 0] = gfx
+            grad[q, i, 1] = gfy
+            lap[q, i] = 2.0 * (sl - (e1 * gfx + e2 * gfy))
+        if nc:
+            lapc[0, i] = sc
+
+
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
 def gradient(nf, start, nbr, gx, gy, V, B, f):
     """Corrected gradient (eq. 4) of each row of f (shape (nfield, n)).
 
@@ -131,27 +298,23 @@ def gradient(nf, start, nbr, gx, gy, V, B, f):
     Pass B = identity rows for the uncorrected form.
     """
     nfield = f.shape[0]
-    out = np.zeros((nfield, nf, 2))
+    out = np.empty((nfield, nf, 2))
     for i in nb.prange(nf):
-        # field loop inside the neighbour loop: each neighbour's data is loaded
-        # once for all fields (measured 1.4x faster for four fields)
-        for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            vj = V[j]
-            for q in range(nfield):
-                df = vj * (f[q, j] - f[q, i])
-                out[q, i, 0] += df * gx[k]
-                out[q, i, 1] += df * gy[k]
         b11 = B[i, 0]; b12 = B[i, 1]; b21 = B[i, 2]; b22 = B[i, 3]
         for q in range(nfield):
-            sx = out[q, i, 0]
-            sy = out[q, i, 1]
+            sx = 0.0
+            sy = 0.0
+            fi = f[q, i]
+            for k in range(start[i], start[i + 1]):
+                df = V[nbr[k]] * (f[q, nbr[k]] - fi)
+                sx += df * gx[k]
+                sy += df * gy[k]
             out[q, i, 0] = b11 * sx + b12 * sy
             out[q, i, 1] = b21 * sx + b22 * sy
     return out
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
 def divergence(nf, start, nbr, gx, gy, V, B, u, v):
     """Corrected divergence (eq. 5): div F_i = sum_j V_j (F_j - F_i) . (B_i . dW_ij)."""
     out = np.zeros(nf)
@@ -167,7 +330,7 @@ def divergence(nf, start, nbr, gx, gy, V, B, u, v):
     return out
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
 def laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, Bh, f, grad):
     """Fatehi-Manzari Laplacian (eq. 8) of each row of f, given its corrected gradient.
 
@@ -219,7 +382,7 @@ def laplacian_uncorrected(nf, start, nbr, rx, ry, r, gx, gy, V, f):
     return out
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
 def laplacian_conservative(nf, start, nbr, rx, ry, r, gx, gy, m, rho, f):
     """Pairwise antisymmetric Laplacian over fluid-fluid pairs (insulated walls).
 

@@ -18,11 +18,13 @@ drops it, as printed in the paper.  In both: r^{n+1} = r^n + dt V^{n+1} (26) and
 C^{n+1} = C^n + dt alpha lap C^n (17, 27).
 
 Each function takes the Simulation's step context ``ctx`` (neighbour list,
-volumes, B, B^ already computed for the current positions), the state and
+volumes, B, B^, E already computed for the current positions), the state and
 ``extra``: scalar fields (rows, boundary values filled) whose gradient and
-Laplacian the step should compute in the same passes (the concentration).  It
+Laplacian the step should compute in the same pass (the concentration), and
+``conservative``: fields that need only the conservative Laplacian.  It
 returns the new fluid velocity, density and pressure, the gradients that
-shifting needs, and the extra fields' gradients and Laplacians.
+shifting needs, the extra fields' gradients and Laplacians, and the
+conservative Laplacians.
 """
 
 import numpy as np
@@ -31,10 +33,11 @@ from . import boundaries as bc
 from . import operators as op
 
 
-def _lap(ctx, fields, grads):
+def _grad_lap(ctx, s, fields, conservative):
     nl = ctx.nl
-    return op.laplacian(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
-                        ctx.V, ctx.Bh, fields, grads)
+    fc = np.stack(conservative) if conservative else np.empty((0, s.u.size))
+    return op.gradient_laplacian(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
+                                 ctx.V, ctx.B, ctx.Bh, ctx.E, fields, s.m, s.rho, fc)
 
 
 def _grad(ctx, fields):
@@ -66,14 +69,13 @@ def _viscous_update(ctx, s, dt, lap_u, lap_v):
     return us, vs
 
 
-def step_recoupled(ctx, s, dt, extra=()):
+def step_recoupled(ctx, s, dt, extra=(), conservative=()):
     """Paper eqs. 18-27.  s: state arrays (u, v, p, rho over all particles)."""
     nf = ctx.nf
     _boundary_velocity(ctx, s.u, s.v)
     _boundary_pressure(ctx, s.p, s.rho)
     fields = np.stack((s.u, s.v, s.p, *extra))
-    grads = _grad(ctx, fields)
-    laps = _lap(ctx, fields, grads)
+    grads, laps, lapc = _grad_lap(ctx, s, fields, conservative)
     us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1])
     ufull = s.u.copy()
     vfull = s.v.copy()
@@ -93,19 +95,21 @@ def step_recoupled(ctx, s, dt, extra=()):
         gu, gv = grads[0], grads[1]
         pdiv = pdiv + (gu[:, 0] ** 2 + 2.0 * gu[:, 1] * gv[:, 0] + gv[:, 1] ** 2)
     rho_new = rho_n / (1.0 + dt * (div_star - dt * pdiv))
-    return _pressure_correction(ctx, s, dt, us, vs, rho_new, grads) + (grads[3:], laps[3:])
+    return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
+            + (grads[3:], laps[3:], lapc))
 
 
-def step_standard(ctx, s, dt, extra=()):
+def step_standard(ctx, s, dt, extra=(), conservative=()):
     """Paper eqs. 14-17."""
     _boundary_velocity(ctx, s.u, s.v)
     fields = np.stack((s.u, s.v, *extra))
-    grads = _grad(ctx, fields)
-    laps = _lap(ctx, fields, grads)
-    div = _divergence(ctx, s.u, s.v)
+    grads, laps, lapc = _grad_lap(ctx, s, fields, conservative)
+    # corrected divergence (eq. 5) = trace of the corrected velocity gradient
+    div = grads[0][:, 0] + grads[1][:, 1]
     us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1])
     rho_new = s.rho[:ctx.nf] * (1.0 - dt * div)
-    return _pressure_correction(ctx, s, dt, us, vs, rho_new, grads) + (grads[2:], laps[2:])
+    return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
+            + (grads[2:], laps[2:], lapc))
 
 
 def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads):

@@ -27,6 +27,24 @@ def shift_vector(nf, start, nbr, rx, ry, w, V):
     return out
 
 
-def taylor_correct(field, grad, dr):
-    """field += dr . grad field (in place, first-order Taylor, eqs. 31-34)."""
-    field += dr[:, 0] * grad[:, 0] + dr[:, 1] * grad[:, 1]
+@nb.njit(cache=True)
+def apply_shift(eps, R, x, y, u, v, p, rho, C, gu, gv, gp, gC, c0):
+    """Shift the fluid by dr = eps R and Taylor-correct its fields (eqs. 29-34).
+
+    All arrays hold the fluid rows only.  C and gC may be empty (no
+    concentration, or a conservative one that is not corrected).
+    """
+    inv_c2 = 1.0 / (c0 * c0)
+    corr_C = C.size > 0
+    for i in range(x.size):
+        dx = eps * R[i, 0]
+        dy = eps * R[i, 1]
+        x[i] += dx
+        y[i] += dy
+        u[i] += dx * gu[i, 0] + dy * gu[i, 1]
+        v[i] += dx * gv[i, 0] + dy * gv[i, 1]
+        dp = dx * gp[i, 0] + dy * gp[i, 1]
+        p[i] += dp
+        rho[i] += dp * inv_c2
+        if corr_C:
+            C[i] += dx * gC[i, 0] + dy * gC[i, 1]

@@ -16,7 +16,8 @@ from . import neighbours
 from . import operators as op
 from . import schemes
 from .boundaries import boundary_scalar
-from .shifting import shift_vector, taylor_correct
+from .motion import Fixed
+from .shifting import apply_shift, shift_vector
 
 H_OVER_DX = 2.5  # support radius / spacing: ~19 neighbours (see README)
 
@@ -101,21 +102,22 @@ def _crossed_wall(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, near, limit):
     Taking the largest keeps fluid beside a convex corner (behind the plane of
     one face, in front of the other) from counting as a crossing; a particle that
     has gone through a wall by less than the visibility tolerance is always
-    within dx of some wall particle.
+    within dx of some wall particle.  Visibility is symmetric, so the wall rows'
+    lists (a few per cent of the pairs) hold every such pair.
     """
-    for i in range(nf):
-        best = -1e300
-        close = False
+    best = np.full(nf, -1e300)
+    close = np.zeros(nf, np.bool_)
+    for b in range(bnx.size):
+        if bdepth[b] != 0.0:
+            continue
+        i = nf + b
         for k in range(start[i], start[i + 1]):
-            j = nbr[k]
-            if j < nf:
-                continue
-            b = j - nf
-            if bdepth[b] == 0.0:
-                close = close or r[k] < near
-                best = max(best, rx[k] * bnx[b] + ry[k] * bny[b])
-        if close and best < -limit:
-            return i
+            f = nbr[k]
+            close[f] = close[f] or r[k] < near
+            best[f] = max(best[f], -(rx[k] * bnx[b] + ry[k] * bny[b]))
+    for f in range(nf):
+        if close[f] and best[f] < -limit:
+            return f
     return -1
 
 
@@ -152,6 +154,7 @@ class Simulation:
         self._bref = [(b.boundary.x, b.boundary.y, b.boundary.nx, b.boundary.ny) for b in sc.bodies]
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
         self._nl = None  # last neighbour list
+        self._fixed = {}  # placed state of the bodies at rest
         self.search = neighbours.NeighbourSearch(sc.h, sc.lo, sc.hi, sc.periodic, nf,
                                                  skin=self.opt.skin * sc.h)
         self.t = 0.0
@@ -170,11 +173,16 @@ class Simulation:
         """Boundary positions, normals, rigid velocities and g - a at time t."""
         nf = self.nf
         parts = []
-        for body, (xr, yr, nxr, nyr) in zip(self.scene.bodies, self._bref):
+        for k, (body, (xr, yr, nxr, nyr)) in enumerate(zip(self.scene.bodies, self._bref)):
+            if k in self._fixed:  # walls at rest: the same every step
+                parts.append(self._fixed[k])
+                continue
             x, y, u, v, ax, ay = body.motion.apply(t, xr, yr)
             nx, ny = body.motion.rotate_vectors(t, nxr, nyr)
             om = np.full(xr.size, body.motion.state(t)[7])
             parts.append((x, y, u, v, ax, ay, nx, ny, om))
+            if isinstance(body.motion, Fixed):
+                self._fixed[k] = parts[-1]
         if not parts:
             z = np.zeros(0)
             return z, z, z, z, z, z, z
@@ -223,13 +231,15 @@ class Simulation:
         V[nf:] = s.m[nf:] / self.scene.rho0
         ctx.V = V
         if self.opt.corrected:
-            ctx.B, ctx.Bh = op.correction_tensors(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r,
-                                                  nl.gx, nl.gy, V)
+            ctx.B, ctx.Bh, ctx.E, ctx.R = op.corrections(nf, nl.start, nl.j, nl.rx, nl.ry,
+                                                         nl.r, nl.w, nl.gx, nl.gy, V)
         else:
             ctx.B = op.identity_B(nf)
             ctx.Bh = np.zeros((nf, 3))
             ctx.Bh[:, 0] = 1.0
             ctx.Bh[:, 2] = 1.0
+            ctx.E = op.laplacian_e(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, V, ctx.Bh)
+            ctx.R = shift_vector(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, V)
         sc = self.scene
         ctx.g, ctx.nu, ctx.c0, ctx.rho0, ctx.p0 = self.g, sc.nu, sc.c0, sc.rho0, sc.p0
         ctx.convective = self.opt.convective_divergence
@@ -240,11 +250,6 @@ class Simulation:
         nl = ctx.nl
         boundary_scalar(self.nf, self.nb, nl.start, nl.j, nl.w, self.s.C)
 
-    def _conservative_lap_C(self, ctx):
-        s, nf, nl = self.s, self.nf, ctx.nl
-        return op.laplacian_conservative(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx,
-                                         nl.gy, s.m, s.rho, s.C[None, :])[0]
-
     def step(self, dt=None):
         """Advance one step; dt defaults to the adaptive step of eq. 28."""
         if self.nstep % self.opt.reorder_every == 0:
@@ -253,32 +258,25 @@ class Simulation:
         ctx = self._context()
         if dt is None:
             dt = self.stable_dt()
-        # the concentration's gradient and Laplacian (eq. 27) ride along in the
-        # scheme's operator passes; the conservative form needs no gradient
-        fused = s.C is not None and not self.opt.conservative_diffusion
-        if s.C is not None:
-            self._concentration_boundary(ctx)
-            lapC = None if fused else self._conservative_lap_C(ctx)
-        u, v, rho, p, gu, gv, gp, gx_, lx_ = self.step_fn(ctx, s, dt, (s.C,) if fused else ())
-        s.u[:nf], s.v[:nf], s.rho[:nf], s.p[:nf] = u, v, rho, p
+        # the concentration's gradient and Laplacian (eq. 27), or its
+        # conservative Laplacian, ride along in the scheme's operator pass
+        has_C = s.C is not None
+        fused = has_C and not self.opt.conservative_diffusion
         if fused:
-            gC, lapC = gx_[0], lx_[0]
-        if s.C is not None:
+            self._concentration_boundary(ctx)
+        u, v, rho, p, gu, gv, gp, gx_, lx_, lc_ = self.step_fn(
+            ctx, s, dt, (s.C,) if fused else (), (s.C,) if has_C and not fused else ())
+        s.u[:nf], s.v[:nf], s.rho[:nf], s.p[:nf] = u, v, rho, p
+        if has_C:
+            gC, lapC = (gx_[0], lx_[0]) if fused else (None, lc_[0])
             s.C[:nf] += dt * (sc.alpha * lapC)
         s.x[:nf] += dt * u
         s.y[:nf] += dt * v
         if self.opt.shifting > 0.0:
-            nl = ctx.nl
-            dr = self.opt.shifting * shift_vector(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.V)
-            s.x[:nf] += dr[:, 0]
-            s.y[:nf] += dr[:, 1]
-            taylor_correct(s.u[:nf], gu, dr)
-            taylor_correct(s.v[:nf], gv, dr)
-            p_old = s.p[:nf].copy()
-            taylor_correct(s.p[:nf], gp, dr)
-            s.rho[:nf] += (s.p[:nf] - p_old) / sc.c0 ** 2
-            if fused:
-                taylor_correct(s.C[:nf], gC, dr)
+            none = np.empty(0)
+            apply_shift(self.opt.shifting, ctx.R, s.x[:nf], s.y[:nf], s.u[:nf], s.v[:nf],
+                        s.p[:nf], s.rho[:nf], s.C[:nf] if fused else none, gu, gv, gp,
+                        gC if fused else np.empty((0, 2)), sc.c0)
         if self.opt.volume_constraint:
             self._hold_volume()
         self._wrap()
