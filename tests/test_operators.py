@@ -446,3 +446,47 @@ def test_operators_do_not_depend_on_thread_count():
         numba.set_num_threads(old)
     for a, b in zip(*out):
         np.testing.assert_array_equal(a, b)
+
+
+# ---------------------------------------------------------------- fused pass of the solver
+@pytest.mark.parametrize("kind", ["jittered", "random"])
+def test_fused_gradient_laplacian_matches_separate_passes(kind):
+    """The solver's one-pass gradient + Laplacian (+ conservative Laplacian) is
+    the same sum as gradient, laplacian and laplacian_conservative in another
+    order: equal to round-off amplified by |B^| (the E-vector form moves the
+    gradient term out of the pair sum), and exact for quadratics itself."""
+    s = arrangement(kind, 1)
+    nl = s.nl
+    c, a, H = quadratics(1)[0]
+    fields = np.array([quad_eval(c, a, H, s.x, s.y), np.sin(3 * s.x) * s.y,
+                       np.cos(2 * s.y) + s.x, s.x * s.y])
+    m = s.V * 1000.0
+    rho = np.full(s.n, 1000.0)
+    B, Bh, E, R = op.corrections(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.w, nl.gx, nl.gy, s.V)
+    np.testing.assert_array_equal(B, s.B)
+    np.testing.assert_array_equal(Bh, s.Bh)
+    for nfield in (1, 3, 4):
+        f = fields[:nfield].copy()
+        g, L, Lc = op.gradient_laplacian(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
+                                         s.V, B, Bh, E, f, m, rho, fields[3:4].copy())
+        g_ref = s.grad(f)
+        L_ref = s.lap(f)
+        Lc_ref = op.laplacian_conservative(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx,
+                                           nl.gy, m, rho, fields[3:4].copy())
+        amp = np.maximum(1.0, s.bh)
+        np.testing.assert_allclose(g, g_ref, rtol=0, atol=1e-12 * np.abs(g_ref).max())
+        assert np.all(np.abs(L - L_ref) <= 1e-11 * amp * max(1.0, np.abs(L_ref).max()))
+        np.testing.assert_allclose(Lc, Lc_ref, rtol=1e-12, atol=1e-12 * np.abs(Lc_ref).max())
+    exact = H[0] + H[2]
+    well = s.interior | (s.bh < BH_WELL)
+    g, L, _ = op.gradient_laplacian(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
+                                    s.V, B, Bh, E, fields[:1].copy(), m, rho, np.empty((0, s.n)))
+    assert np.max(np.abs(L[0][well] - exact)) <= 1e-8 * max(abs(exact), np.abs(H).max())
+    # shifting vector R_i = sum V_j r_ij W_ij (eq. 29)
+    Rref = np.zeros((s.n, 2))
+    rows = np.repeat(np.arange(s.n), np.diff(nl.start))
+    np.add.at(Rref, rows, (s.V[nl.j] * nl.w)[:, None] * np.c_[nl.rx, nl.ry])
+    np.testing.assert_allclose(R, Rref, rtol=0, atol=1e-13 * np.abs(Rref).max())
+    with pytest.raises(ValueError, match="1-4 fields"):
+        op.gradient_laplacian(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, s.V, B, Bh,
+                              E, np.zeros((5, s.n)), m, rho, np.empty((0, s.n)))
