@@ -70,11 +70,17 @@ class _Context:
 
 
 @nb.njit(cache=True)
-def _watch(nf, x, y, u, v, rho, p, rho0, tol, lo, hi, periodic):
-    """First offending fluid particle and a code (0: fine, 1: NaN, 2: left domain, 3: density)."""
+def _watch(nf, x, y, u, v, rho, p, C, rho0, tol, lo, hi, periodic):
+    """First offending fluid particle and a code (0: fine, 1: NaN, 2: left domain, 3: density).
+
+    C may be empty (no concentration field).
+    """
     for i in range(nf):
         if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(u[i])
                 and math.isfinite(v[i]) and math.isfinite(rho[i]) and math.isfinite(p[i])):
+            return i, 1
+    for i in range(C.size if C.size < nf else nf):
+        if not math.isfinite(C[i]):
             return i, 1
     for i in range(nf):
         if (not periodic[0] and (x[i] < lo[0] or x[i] > hi[0])) or \
@@ -121,6 +127,28 @@ def _crossed_wall(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, near, limit):
     return -1
 
 
+@nb.njit(cache=True)
+def _fluid_volume(nf, m, rho):
+    vol = 0.0
+    for i in range(nf):
+        vol += m[i] / rho[i]
+    return vol
+
+
+@nb.njit(cache=True)
+def _rescale_volume(nf, m, rho, p, volume0, p0, c0, rho0):
+    """rho *= sum(m / rho) / volume0 and p from the equation of state (eq. 15).
+
+    volume0 from _fluid_volume (the same sum), so a state at its initial
+    volume is left bit-for-bit unchanged.
+    """
+    f = _fluid_volume(nf, m, rho) / volume0
+    c2 = c0 * c0
+    for i in range(nf):
+        rho[i] *= f
+        p[i] = p0 + c2 * (rho[i] - rho0)
+
+
 class Simulation:
     """One scene advanced in time by the chosen scheme."""
 
@@ -149,12 +177,15 @@ class Simulation:
             s.C = np.zeros(n)
             s.C[:nf] = sc.fluid_C
         self.ids = np.arange(nf)
-        self._volume0 = float(np.sum(s.m[:nf] / s.rho[:nf]))
+        self._volume0 = _fluid_volume(nf, s.m, s.rho)
         # boundary reference data (constant) and its body index
         self._bref = [(b.boundary.x, b.boundary.y, b.boundary.nx, b.boundary.ny) for b in sc.bodies]
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
         self._nl = None  # last neighbour list
-        self._fixed = {}  # placed state of the bodies at rest
+        # placed state of the boundary particles; bodies at rest are placed once
+        self._bstate = np.zeros((9, nbnd))
+        self._placed = False
+        self._fixed = {k for k, b in enumerate(sc.bodies) if isinstance(b.motion, Fixed)}
         self.search = neighbours.NeighbourSearch(sc.h, sc.lo, sc.hi, sc.periodic, nf,
                                                  skin=self.opt.skin * sc.h)
         self.t = 0.0
@@ -172,24 +203,25 @@ class Simulation:
     def _place_bodies(self, t):
         """Boundary positions, normals, rigid velocities and g - a at time t."""
         nf = self.nf
-        parts = []
-        for k, (body, (xr, yr, nxr, nyr)) in enumerate(zip(self.scene.bodies, self._bref)):
-            if k in self._fixed:  # walls at rest: the same every step
-                parts.append(self._fixed[k])
-                continue
-            x, y, u, v, ax, ay = body.motion.apply(t, xr, yr)
-            nx, ny = body.motion.rotate_vectors(t, nxr, nyr)
-            om = np.full(xr.size, body.motion.state(t)[7])
-            parts.append((x, y, u, v, ax, ay, nx, ny, om))
-            if isinstance(body.motion, Fixed):
-                self._fixed[k] = parts[-1]
-        if not parts:
+        if not self.nb:
             z = np.zeros(0)
             return z, z, z, z, z, z, z
-        cat = [np.concatenate([p[k] for p in parts]) for k in range(9)]
-        self.s.x[nf:] = cat[0]
-        self.s.y[nf:] = cat[1]
-        return cat[2], cat[3], self.g[0] - cat[4], self.g[1] - cat[5], cat[6], cat[7], cat[8]
+        out = self._bstate  # rows x, y, u, v, ax, ay, nx, ny, omega
+        off = 0
+        for k, (body, (xr, yr, nxr, nyr)) in enumerate(zip(self.scene.bodies, self._bref)):
+            n = xr.size
+            if k in self._fixed and self._placed:  # walls at rest: already in place
+                off += n
+                continue
+            part = out[:, off:off + n]
+            part[:6] = body.motion.apply(t, xr, yr)
+            part[6:8] = body.motion.rotate_vectors(t, nxr, nyr)
+            part[8] = body.motion.state(t)[7]
+            off += n
+        self._placed = True
+        self.s.x[nf:] = out[0]
+        self.s.y[nf:] = out[1]
+        return out[2], out[3], self.g[0] - out[4], self.g[1] - out[5], out[6], out[7], out[8]
 
     # ------------------------------------------------------------- time step
     def stable_dt(self):
@@ -304,11 +336,9 @@ class Simulation:
         domain with rigid bodies the fluid volume is constant, which fixes the
         mean density; local density differences are left as they are.
         """
-        s, nf = self.s, self.nf
-        f = float(np.sum(s.m[:nf] / s.rho[:nf])) / self._volume0
-        s.rho[:nf] *= f
         sc = self.scene
-        s.p[:nf] = sc.p0 + sc.c0 ** 2 * (s.rho[:nf] - sc.rho0)
+        _rescale_volume(self.nf, self.s.m, self.s.rho, self.s.p, self._volume0, sc.p0, sc.c0,
+                        sc.rho0)
 
     def _wrap(self):
         s, nf = self.s, self.nf
@@ -332,10 +362,9 @@ class Simulation:
 
     def _watchdog(self):
         s, nf = self.s, self.nf
-        i, code = _watch(nf, s.x, s.y, s.u, s.v, s.rho, s.p, self.scene.rho0,
+        i, code = _watch(nf, s.x, s.y, s.u, s.v, s.rho, s.p,
+                         s.C if s.C is not None else np.empty(0), self.scene.rho0,
                          self.opt.max_density_error, self.lo, self.hi, self.periodic)
-        if code == 0 and s.C is not None and not np.all(np.isfinite(s.C[:nf])):
-            i, code = int(np.argmin(np.isfinite(s.C[:nf]))), 1
         if code == 0 and self.nb and self._nl is not None:
             # positions moved since the list was built: still a valid test, as a
             # particle moves far less than dx per step
