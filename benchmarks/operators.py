@@ -12,12 +12,17 @@ call so that Numba compilation is excluded):
   gradient     operators.gradient of one scalar
   laplacian    operators.laplacian of one scalar (its gradient given)
   divergence   operators.divergence
+  corrections  operators.corrections: B, B^, the Laplacian's E vector and the
+               shifting vector in one pass (what the solver calls)
+  grad+lap     operators.gradient_laplacian of one scalar: both in one pass
+               (what the solver calls)
 
 on one thread (numba.set_num_threads(1)) and on all threads
 (numba.config.NUMBA_NUM_THREADS).  Reports us per particle and ns per
 neighbour-list entry, and total = build + B+B^ + gradient + laplacian per
 particle; the target is total <= 0.4 us per particle on one thread at 6,200
-particles.
+particles.  solver_total = refresh + corrections + grad+lap is the same work
+as the solver does it.
 
     python benchmarks/operators.py [--sizes 6200 25000 100000] [--repeats 7]
                                    [--out results/benchmarks/operators.json]
@@ -100,6 +105,14 @@ def bench_size(n_req, repeats, threads, jitter, seed):
                                           nl.gy, V, Bh, f, grad),
         "divergence": lambda: op.divergence(n, nl.start, nl.j, nl.gx, nl.gy, V, B, u, v),
     }
+    if hasattr(op, "gradient_laplacian"):
+        _, _, E, _ = op.corrections(n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.w, nl.gx, nl.gy, V)
+        m_, rho_, none = V * 1000.0, np.full(n, 1000.0), np.empty((0, n))
+        calls["corrections"] = lambda: op.corrections(n, nl.start, nl.j, nl.rx, nl.ry, nl.r,
+                                                      nl.w, nl.gx, nl.gy, V)
+        calls["grad+lap"] = lambda: op.gradient_laplacian(n, nl.start, nl.j, nl.rx, nl.ry, nl.r,
+                                                          nl.gx, nl.gy, V, B, Bh, E, f, m_,
+                                                          rho_, none)
     if hasattr(neighbours, "NeighbourSearch"):
         try:
             search = neighbours.NeighbourSearch(h, lo, hi, skin=SKIN * h)
@@ -125,6 +138,9 @@ def bench_size(n_req, repeats, threads, jitter, seed):
     if "refresh" in out["timings"]:
         tot_r = tot - out["timings"]["build"]["median_s"] + out["timings"]["refresh"]["median_s"]
         out["total_refresh_us_per_particle"] = tot_r / n * 1e6
+        if "grad+lap" in out["timings"]:
+            out["solver_total_us_per_particle"] = sum(
+                out["timings"][k]["median_s"] for k in ("refresh", "corrections", "grad+lap")) / n * 1e6
     return out
 
 
@@ -165,7 +181,8 @@ def machine_info():
     return info
 
 
-COLS = ("build", "refresh", "B+B^", "gradient", "laplacian", "divergence")
+COLS = ("build", "refresh", "B+B^", "gradient", "laplacian", "divergence", "corrections",
+        "grad+lap")
 
 
 def table(results, unit="us_per_particle"):
@@ -187,16 +204,19 @@ def table(results, unit="us_per_particle"):
 
 def summary(results):
     head = ["N", "threads", "total median", "total fastest repeat", "total CPU time (median)",
-            "total with skin refresh"]
+            "total with skin refresh", "solver path"]
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---:" for _ in head) + "|"]
     for r in results:
         ref = r.get("total_refresh_us_per_particle")
         lines.append("| " + " | ".join([
             f"{r['n']:,}", str(r["threads"]), f"{r['total_us_per_particle']:.3f}",
             f"{r['total_min_us_per_particle']:.3f}", f"{r['total_cpu_us_per_particle']:.3f}",
-            "-" if ref is None else f"{ref:.3f}"]) + " |")
+            "-" if ref is None else f"{ref:.3f}",
+            "-" if "solver_total_us_per_particle" not in r
+            else f"{r['solver_total_us_per_particle']:.3f}"]) + " |")
     return ("Totals (build + B+B^ + gradient + laplacian) in us / particle; CPU time is "
-            "summed over threads.\n\n" + "\n".join(lines))
+            "summed over threads; solver path = refresh + corrections + grad+lap (the "
+            "fused passes the solver runs).\n\n" + "\n".join(lines))
 
 
 def main(argv=None):
@@ -242,6 +262,9 @@ def main(argv=None):
     if "total_refresh_us_per_particle" in ref:
         verdict += (f"; with the Verlet-skin refresh instead of a fresh build the total is "
                     f"{ref['total_refresh_us_per_particle']:.3f} us")
+    if "solver_total_us_per_particle" in ref:
+        verdict += (f"; along the solver's path (refresh + fused corrections + fused "
+                    f"gradient/Laplacian) {ref['solver_total_us_per_particle']:.3f} us")
 
     out = dict(machine=info,
                config=dict(sizes=args.sizes, repeats=args.repeats, jitter=args.jitter,

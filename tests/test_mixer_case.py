@@ -124,6 +124,19 @@ def test_divergence_keeps_partial_result(tmp_path):
     assert part.sizes["time"] >= 1
 
 
+def test_keep_diverged_writes_the_output_with_its_diagnosis(tmp_path):
+    """For studies in which a diverged run is a result (the front): the output
+    file itself, status 'diverged: ...', no exception, no .partial.nc."""
+    out = tmp_path / "bad.nc"
+    ds = mixer_case.run_case("circular", "co", 7.88, str(out), beta_t=3.0, keep_diverged=True,
+                             **dict(COARSE, revolutions=0.05))
+    assert ds.attrs["status"].startswith("diverged")
+    assert not (tmp_path / "bad.partial.nc").exists()
+    with xr.open_dataset(out) as f:
+        assert f.attrs["status"] == ds.attrs["status"]
+        assert f.sizes["time"] >= 1 and np.all(np.isfinite(f["mixing_index"].values))
+
+
 @pytest.mark.parametrize("args, key", [
     (["--geometry", "square"], "--geometry"),
     (["--re", "-1"], "--re"),

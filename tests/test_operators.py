@@ -465,6 +465,10 @@ def test_fused_gradient_laplacian_matches_separate_passes(kind):
     B, Bh, E, R = op.corrections(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.w, nl.gx, nl.gy, s.V)
     np.testing.assert_array_equal(B, s.B)
     np.testing.assert_array_equal(Bh, s.Bh)
+    # E for a given B^ (the solver's uncorrected mode passes B^ = I)
+    np.testing.assert_allclose(op.laplacian_e(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx,
+                                              nl.gy, s.V, Bh), E, rtol=0,
+                               atol=1e-12 * np.abs(E).max())
     for nfield in (1, 3, 4):
         f = fields[:nfield].copy()
         g, L, Lc = op.gradient_laplacian(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,

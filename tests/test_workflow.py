@@ -91,6 +91,47 @@ def test_sweep_axes_enter_case_names_only_when_swept(tmp_path):
     assert "recoupled.nc" not in out
 
 
+@needs_snakemake
+def test_factorial_limit_runs_fine_levels_with_defaults_only(tmp_path):
+    cfg = tmp_path / "front.yaml"
+    cfg.write_text("geometries: [circular]\nrotations: [co]\nre: [3.94]\n"
+                   "resolutions: [800, 1600]\nschemes: [recoupled, standard]\n"
+                   "beta_ts: [0.25, 0.4]\nfactorial_max_particles: 800\nkeep_diverged: true\n")
+    r = snakemake("-n", "-p", "front", "--configfile", str(cfg),
+                  "--config", "results_dir=/tmp/never-written")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    names = {w for w in out.split() if w.startswith("/tmp/never-written/cases/")}
+    stems = {Path(n).name for n in names}
+    # 2 x 2 at 800 particles, only the defaults (recoupled, beta_t 0.4) at 1600
+    assert stems == {f"circular-co-re3.94-n800-{s}-bt{b}.nc" for s in ("recoupled", "standard")
+                     for b in ("0.25", "0.4")} | {"circular-co-re3.94-n1600-recoupled-bt0.4.nc"}
+    assert out.count("--keep-diverged") == 5, out
+
+
+@needs_snakemake
+def test_errorbars_target_runs_the_sweep_at_the_coarse_resolution():
+    r = snakemake("-n", "-p", "errorbars", "--config", "results_dir=/tmp/never-written",
+                  "error_bar_particles=1500")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    for g in ("circular", "twin"):
+        for rot in ("co", "counter"):
+            for re_value in ("3.94", "5.91", "7.88"):
+                assert f"cases/{g}-{rot}-re{re_value}-n1500.nc" in out, out
+                assert f"cases/{g}-{rot}-re{re_value}.nc" in out
+    assert out.count("--particles 1500") == 12 and out.count("--particles 6200") == 12
+    assert "--keep-diverged" not in out
+
+
+@needs_snakemake
+def test_default_target_does_not_run_the_error_bar_sweep():
+    r = snakemake("-n", "-p", "--config", "results_dir=/tmp/never-written")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    assert "-n3100.nc" not in out and out.count("workflow/scripts/run_case.py") == 12
+
+
 # --------------------------------------------------------------------------- run_case.py
 GOOD = ["--geometry", "twin", "--rotation", "co", "--re", "3.94"]
 
@@ -316,6 +357,110 @@ def test_aggregate_short_case_uses_last_revolution(tmp_path):
     assert abs(row.eps - (d_ref - d) / d_ref) <= 1e-12
     others = table[table.case != "twin-counter-re5.91"]
     assert (others.at_revolution == 15.0).all()
+
+
+def test_aggregate_refuses_a_diverged_case(tmp_path):
+    import xarray as xr
+    files, _ = make_synthetic_study(tmp_path)
+    with xr.open_dataset(files[3]) as ds:
+        ds = ds.load()
+    ds.attrs["status"] = "diverged: simulation diverged at step 7, t = 0.1 s: ..."
+    ds.to_netcdf(files[3])
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, str(SCRIPTS / "aggregate.py"), "--cases",
+                        *map(str, files), "--table-csv", str(out / "t.csv"), "--table-md",
+                        str(out / "t.md")], cwd=ROOT, env=_env(), capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode != 0
+    assert "did not complete" in r.stderr and files[3].name in r.stderr
+    assert not (out / "t.csv").exists()
+
+
+def _set_attrs(path, **attrs):
+    import xarray as xr
+    with xr.open_dataset(path) as ds:
+        ds = ds.load()
+    ds.attrs.update(attrs)
+    ds.to_netcdf(path)
+
+
+def test_errorbars_script_bar_follows_the_formula(tmp_path):
+    fine, series = make_synthetic_study(tmp_path / "fine")
+    coarse_dir = tmp_path / "coarse" / "cases"
+    coarse_dir.mkdir(parents=True)
+    coarse, cseries = [], {}
+    for g in GEOMETRIES:
+        for r in ROTATIONS:
+            for re_value in RES:
+                path = coarse_dir / f"{g}-{r}-re{re_value:g}-n3100.nc"
+                rev = synthetic_revolutions(15.0)
+                cseries[path.stem] = write_synthetic_case(path, g, r, re_value)
+                k = 1.1 if (g, r) != ("circular", "co") else 1.0   # coarse: a known change
+                import xarray as xr
+                with xr.open_dataset(path) as ds:
+                    ds = ds.load()
+                ds["mixing_index"] = ("time", np.exp(-k * decay_rate(g, r, re_value) * rev))
+                ds.attrs.update(particles=3100, n_fluid_particles=3100)
+                ds.to_netcdf(path)
+                coarse.append(path)
+    for f in fine:
+        _set_attrs(f, n_fluid_particles=6200)
+    es = load_script("errorbars")
+    out = tmp_path / "eb"
+    es.main(["--fine", *map(str, fine), "--coarse", *map(str, coarse), "--out-md",
+             str(out) + ".md", "--out-csv", str(out) + ".csv"])
+    df = pd.read_csv(str(out) + ".csv")
+    assert len(df) == 12
+    factor = 1.0 / (math.sqrt(2.0) - 1.0)
+    for row in df.itertuples():
+        g, rot, _ = row.case.split("-")
+        kf, kr = decay_rate(g, rot, row.re), decay_rate("circular", "co", row.re)
+        e_f = 100 * (1 - math.exp(-15 * kf) / math.exp(-15 * kr))
+        kc = kf * (1.1 if (g, rot) != ("circular", "co") else 1.0)
+        e_c = 100 * (1 - math.exp(-15 * kc) / math.exp(-15 * kr))
+        assert abs(row.eps_percent - e_f) < 0.05 * abs(e_f) + 1e-9
+        assert abs(row.eps_bar_percent - abs(e_f - e_c) * factor) < 0.05 * abs(e_f - e_c) * factor + 1e-9
+    md = (str(out) + ".md")
+    assert "0 (reference)" in open(md).read()
+
+
+def test_front_script_measures_error_and_pareto_set(tmp_path):
+    rows = [(800, "recoupled", 0.4, 0.30, 10.0), (800, "recoupled", 0.25, 0.29, 16.0),
+            (1600, "recoupled", 0.4, 0.26, 40.0), (3200, "recoupled", 0.4, 0.25, 160.0),
+            (800, "standard", 0.4, None, 5.0)]
+    files = []
+    for n, scheme, bt, d15, wall in rows:
+        path = tmp_path / f"c-n{n}-{scheme}-bt{bt}.nc"
+        write_synthetic_case(path, "circular", "co", 3.94, wall=wall)
+        import xarray as xr
+        with xr.open_dataset(path) as ds:
+            ds = ds.load()
+        rev = ds["revolution"].values
+        ds["mixing_index"] = ("time", np.full(rev.size, d15 if d15 else 0.5))
+        ds.attrs.update(n_fluid_particles=n, scheme=scheme, beta_t=bt)
+        if d15 is None:
+            ds.attrs["status"] = ("diverged: simulation diverged at step 9, t = 0.25 s: density "
+                                  "error |rho/rho0 - 1| = 0.2 above 0.1 (fluid particle 3 at ...)")
+        ds.to_netcdf(path)
+        files.append(path)
+    fr = load_script("front")
+    out = tmp_path / "front"
+    fr.main(["mixer", "--cases", *map(str, files), "--revolution", "15", "--out-md",
+             f"{out}.md", "--out-csv", f"{out}.csv", "--out-png", f"{out}.png"])
+    df = pd.read_csv(f"{out}.csv").set_index("case")
+    ref = 0.25
+    for n, scheme, bt, d15, _ in rows:
+        r = df.loc[f"c-n{n}-{scheme}-bt{bt}"]
+        if d15 is None:
+            assert np.isnan(r.error) and not r.pareto and r.status.startswith("diverged at t = 0.25")
+        else:
+            assert abs(r.error - 100 * abs(d15 / ref - 1)) < 1e-9
+    # (800, 0.25) is beaten by (800, 0.4)? no: more accurate but slower -> on the front
+    assert set(df.index[df.pareto]) == {"c-n800-recoupled-bt0.4", "c-n800-recoupled-bt0.25",
+                                        "c-n1600-recoupled-bt0.4", "c-n3200-recoupled-bt0.4"}
+    md = open(f"{out}.md").read()
+    assert "\\|rho/rho0 - 1\\|" in md  # pipes escaped inside the table cell
+    assert (tmp_path / "front.png").stat().st_size > 1000
 
 
 # --------------------------------------------------------------------------- pipeline

@@ -120,6 +120,66 @@ properties:
     uniqueItems: true
     default: []
 
+  factorial_max_particles:
+    description: >
+      Particle counts above this run only with `scheme`, `beta_t` and
+      `shifting` (the fine levels of a resolution ladder); the product of the
+      other sweep axes runs at and below it.  0: no limit.
+    type: integer
+    minimum: 0
+    default: 0
+
+  keep_diverged:
+    description: >
+      A run the watchdog stops is a result of the study (its file records the
+      diagnosis in the 'status' attribute) instead of a failed job.  For
+      studies such as the speed/accuracy front; Table 1 refuses such files.
+    type: boolean
+    default: false
+
+  error_bar_particles:
+    description: >
+      Particle count of the coarser sweep that `snakemake errorbars` runs to put
+      resolution error bars on Table 1 (paper resolution vs this one).
+    type: integer
+    minimum: 200
+    default: 3100
+
+  spheric6_front:
+    description: >
+      Speed/accuracy front of SPHERIC test 6 (`snakemake spheric6_front`):
+      Reynolds number, particle counts, schemes, beta_t values; particle
+      counts above factorial_max_particles run with the first scheme and beta_t only.
+    type: object
+    additionalProperties: false
+    properties:
+      re: {type: integer, enum: [50, 100, 150]}
+      resolutions:
+        type: array
+        items: {type: integer, minimum: 500}
+        minItems: 1
+        uniqueItems: true
+      schemes:
+        type: array
+        items: {type: string, enum: [recoupled, standard]}
+        minItems: 1
+        uniqueItems: true
+      beta_ts:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+        minItems: 1
+        uniqueItems: true
+      factorial_max_particles: {type: integer, minimum: 0}
+      t_end: {type: number, exclusiveMinimum: 0}
+    required: [re, resolutions, schemes, beta_ts, factorial_max_particles, t_end]
+    default:
+      re: 100
+      resolutions: [5000, 10000, 20000, 40000]
+      schemes: [recoupled, standard]
+      beta_ts: [0.25, 0.4]
+      factorial_max_particles: 20000
+      t_end: 8.0
+
   stability_steps:
     description: Step budget of each run of the stability matrix.
     type: integer

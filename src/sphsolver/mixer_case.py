@@ -107,11 +107,14 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
              samples_per_revolution=20, snapshots=(0, 1, 2, 4, 8, 15), checkpoint_minutes=5.0,
              resume=False, vtk=None, conservative_diffusion=True, threads=None,
              progress_percent=5.0, spin_up_revolutions=SPIN_UP_REVOLUTIONS,
-             max_density_error=MAX_DENSITY_ERROR):
+             max_density_error=MAX_DENSITY_ERROR, keep_diverged=False):
     """Run one mixer case and write ``output`` (NetCDF).  Returns the Dataset.
 
     On divergence the series recorded so far go to ``<output stem>.partial.nc``
-    (attribute ``status`` holds the watchdog's diagnosis) and the error is re-raised.
+    (attribute ``status`` holds the watchdog's diagnosis) and the error is re-raised;
+    with keep_diverged (studies in which a diverged run is a result, e.g. the
+    speed/accuracy front) they go to ``output`` itself, status "diverged: ...",
+    and the Dataset is returned.
     """
     from .scenes.mixer import build_mixer
     if threads:
@@ -199,7 +202,7 @@ def run_case(geometry, rotation, re, output, sc=1000.0, particles=6200, revoluti
                 steps=sim.nstep, wall_time_s=wall_before + time.time() - t_start, status=status,
                 total_concentration_drift=_drift(rec))
     ds = _dataset(rec, scn, params, snap_revs, half, info)
-    if status != "complete":
+    if status != "complete" and not keep_diverged:
         stem = os.path.splitext(os.fspath(output))[0]
         io.write_atomic(ds, stem + ".partial.nc")
         raise failure

@@ -19,6 +19,7 @@ rule run_case:
         snapshots=snapshot_revolutions(),
         checkpoint_minutes=config["checkpoint_minutes"],
         resume=resume_flag,
+        keep_diverged=keep_diverged_flag,
     conda:
         "../envs/sphsolver.yaml"
     threads: 1
@@ -37,6 +38,7 @@ rule run_case:
         " --snapshots {params.snapshots}"
         " --checkpoint-minutes {params.checkpoint_minutes}"
         " {params.resume}"
+        " {params.keep_diverged}"
         " --threads {threads}"
         " --output {output}"
         " > {log} 2>&1"

@@ -42,14 +42,19 @@ def build_cases():
     """All cases of the study: case name -> parameters of run_case.py.
 
     The name is <geometry>-<rotation>-re<Re>, followed by one suffix per extra
-    sweep axis that holds more than one value (e.g. -n3100-standard).
+    sweep axis that holds more than one value (e.g. -n3100-standard).  Above
+    factorial_max_particles only the default scheme, beta_t and shifting run.
     """
     cases = {}
     axes = [sweep(axis, single) for axis, single, _ in SWEEP_AXES]
     prefixes = [prefix for _, _, prefix in SWEEP_AXES]
+    defaults = [config[single] for _, single, _ in SWEEP_AXES[1:]]
+    limit = config["factorial_max_particles"]
     for geometry, rotation, re_value, *values in itertools.product(
         config["geometries"], config["rotations"], config["re"], *axes
     ):
+        if limit and values[0] > limit and values[1:] != defaults:
+            continue
         variant = "".join(
             f"{prefix}{fmt(value)}"
             for prefix, value, axis_values in zip(prefixes, values, axes)
@@ -64,6 +69,21 @@ def build_cases():
 
 
 CASES = build_cases()
+
+
+def error_bar_cases():
+    """The same cases at error_bar_particles (`snakemake errorbars`): name -> parameters.
+
+    Named <case>-n<particles>; only for a study without a resolution axis.
+    """
+    if len(sweep("resolutions", "particles")) > 1:
+        return {}
+    n = config["error_bar_particles"]
+    return {f"{name}-n{n}": dict(p, particles=n) for name, p in CASES.items()}
+
+
+ERROR_BAR_CASES = error_bar_cases()
+CASES.update(ERROR_BAR_CASES)
 
 
 def snapshot_revolutions():
@@ -99,7 +119,15 @@ def resume_flag(wildcards):
 
 
 def case_files():
-    return [f"{RESULTS}/cases/{name}.nc" for name in CASES]
+    return [f"{RESULTS}/cases/{name}.nc" for name in CASES if name not in ERROR_BAR_CASES]
+
+
+def error_bar_files():
+    return [f"{RESULTS}/cases/{name}.nc" for name in ERROR_BAR_CASES]
+
+
+def keep_diverged_flag(wildcards):
+    return "--keep-diverged" if config["keep_diverged"] else ""
 
 
 def final_targets():
@@ -120,3 +148,14 @@ def spheric6_files():
     """The validation runs: both schemes at the benchmark's three Re."""
     return expand(f"{RESULTS}/validation/spheric6_Re{{re}}_{{scheme}}.nc",
                   re=SPHERIC6_RE, scheme=SPHERIC6_SCHEMES)
+
+
+def spheric6_front_files():
+    """The SPHERIC test 6 front: resolution x scheme x beta_t (fine levels: first ones only)."""
+    f = config["spheric6_front"]
+    out = []
+    for n, scheme, bt in itertools.product(f["resolutions"], f["schemes"], f["beta_ts"]):
+        if n > f["factorial_max_particles"] and (scheme, bt) != (f["schemes"][0], f["beta_ts"][0]):
+            continue
+        out.append(f"{RESULTS}/spheric6_front/spheric6_Re{f['re']:03d}_{scheme}_n{n}_bt{fmt(bt)}.nc")
+    return out

@@ -29,14 +29,76 @@ rule front:
         png=f"{RESULTS}/front.png",
     log:
         f"{LOGS}/front.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/front.tsv"
     params:
         revolution=config["table_revolution"],
     conda:
         "../envs/sphsolver.yaml"
     shell:
-        "python workflow/scripts/front.py --cases {input} --revolution {params.revolution}"
+        "python workflow/scripts/front.py mixer --cases {input} --revolution {params.revolution}"
+        " --out-md {output.md} --out-csv {output.csv} --out-png {output.png} > {log} 2>&1"
+
+
+# Resolution error bars of Table 1: the same sweep at error_bar_particles.
+
+
+rule errorbars:
+    input:
+        fine=case_files(),
+        coarse=error_bar_files(),
+    output:
+        md=f"{RESULTS}/table_errorbars.md",
+        csv=f"{RESULTS}/table_errorbars.csv",
+    log:
+        f"{LOGS}/errorbars.log",
+    params:
+        revolution=config["table_revolution"],
+    conda:
+        "../envs/sphsolver.yaml"
+    shell:
+        "python workflow/scripts/errorbars.py --fine {input.fine} --coarse {input.coarse}"
+        " --revolution {params.revolution} --out-md {output.md} --out-csv {output.csv}"
+        " > {log} 2>&1"
+
+
+# Speed/accuracy front of SPHERIC test 6: resolution x scheme x beta_t at one Re.
+
+
+rule spheric6_front_case:
+    output:
+        f"{RESULTS}/spheric6_front/spheric6_Re{{sre}}_{{scheme}}_n{{n}}_bt{{bt}}.nc",
+    log:
+        f"{LOGS}/spheric6_front/spheric6_Re{{sre}}_{{scheme}}_n{{n}}_bt{{bt}}.log",
+    wildcard_constraints:
+        sre=r"\d+",
+        scheme="recoupled|standard",
+        n=r"\d+",
+        bt=r"[0-9.]+",
+    params:
+        t_end=config["spheric6_front"]["t_end"],
+    conda:
+        "../envs/sphsolver.yaml"
+    threads: 1
+    shell:
+        "python workflow/scripts/spheric6.py --re {wildcards.sre} --scheme {wildcards.scheme}"
+        " --particles {wildcards.n} --beta-t {wildcards.bt} --t-end {params.t_end}"
+        " --threads {threads} --output {output} > {log} 2>&1"
+        # a run the watchdog stops is a point of the front (status attribute)
+        " || grep -q 'status diverged' {log}"
+
+
+rule spheric6_front:
+    input:
+        spheric6_front_files(),
+    output:
+        md=f"{RESULTS}/spheric6_front/front.md",
+        csv=f"{RESULTS}/spheric6_front/front.csv",
+        png=f"{RESULTS}/spheric6_front/front.png",
+    log:
+        f"{LOGS}/spheric6_front/front.log",
+    conda:
+        "../envs/sphsolver.yaml"
+    shell:
+        "python workflow/scripts/front.py spheric6 --cases {input}"
         " --out-md {output.md} --out-csv {output.csv} --out-png {output.png} > {log} 2>&1"
 
 

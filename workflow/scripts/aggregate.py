@@ -76,6 +76,9 @@ def load_case(path):
     with xr.open_dataset(path) as ds:
         ds = ds.load()
     case = {k: _scalar(v) for k, v in ds.attrs.items()}
+    if str(case.get("status", "complete")) != "complete":
+        raise ValueError(f"{path}: the run did not complete ({case['status']}); "
+                         "Table 1 needs complete runs")
     case["name"] = path.stem
     case["path"] = str(path)
     case["time"] = np.asarray(ds["time"].values, dtype=float)

@@ -1,117 +1,191 @@
-"""Speed/accuracy front of the mixer (issue 7): error against wall time.
+"""Speed/accuracy fronts (issue 7): error against run time, with the Pareto set.
 
-Reads the front's case files (results/front/cases/*.nc, from
-``snakemake --cores 2 front --configfile config/front.yaml``), takes each
-case's mixing index at the given revolution, and measures its error against
-the finest, most careful case (largest particle count, smallest beta_t,
-re-coupled scheme).  Writes a table and a plot of |D - D_ref| against run
-time, with the Pareto-optimal settings marked.  The run time is the work
-(steps x particles) times the one-thread cost per particle-step measured by
-benchmarks/throughput.py, so that the front does not depend on what else the
-machine was doing; the measured wall time is listed beside it.
+    python workflow/scripts/front.py mixer --cases results/front/cases/*.nc \\
+        --revolution 15 --out-md ... --out-csv ... --out-png ...
+    python workflow/scripts/front.py spheric6 --cases results/spheric6_front/*.nc \\
+        --out-md ... --out-csv ... --out-png ...
 
-Run: python workflow/scripts/front.py --cases results/front/cases/*.nc
-     --revolution 4 --out-md results/front/front.md --out-csv ... --out-png ...
+mixer:    error = |D / D_ref - 1| of the mixing index D at --revolution, D_ref
+          that of the finest, most careful run (most particles, then smallest
+          beta_t, re-coupled scheme).  Also the observed order of convergence of
+          D over the resolution ladder of the reference's scheme and beta_t.
+spheric6: error = MAD of C_D from the benchmark's reference over t in [1.5, 8]
+          (sphsolver.spheric6.metrics), in %.
+Run time: the run's measured wall time (one thread; the workflow runs two jobs
+at a time on this 2-core machine).  A run the watchdog stopped has no error
+and is listed as diverged, with the time at which it stopped.
 """
 
 import argparse
+import re
+import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
+REPO = Path(__file__).resolve().parents[2]
 
-def load(paths, revolution):
+
+def _status(a):
+    s = str(a.get("status", "complete"))
+    if s == "complete":
+        return s
+    m = re.search(r"t = ([0-9.eE+-]+) s: (.*?)(?: \(fluid particle.*)?$", s)
+    return f"diverged at t = {float(m.group(1)):.3g} s: {m.group(2)}" if m else s
+
+
+def load_mixer(paths, revolution):
     rows = []
     for p in paths:
         with xr.open_dataset(p) as ds:
-            rev = ds["revolution"].values
-            D = float(np.interp(min(revolution, rev[-1]), rev, ds["mixing_index"].values))
             a = ds.attrs
-            # a case that ran longer than the front's revolution: its cost up to it
-            share = min(revolution, rev[-1]) / rev[-1]
-            rows.append(dict(case=str(p).split("/")[-1][:-3], particles=int(a["particles"]),
-                             n_fluid=int(a["n_fluid_particles"]), scheme=a["scheme"],
-                             beta_t=float(a["beta_t"]), D=D, steps=int(round(a["steps"] * share)),
-                             n_total=int(a["n_total_particles"]),
-                             measured_wall_s=float(a["wall_time_s"]) * share))
+            rev = ds["revolution"].values
+            status = _status(a)
+            D = (float(np.interp(revolution, rev, ds["mixing_index"].values))
+                 if status == "complete" and rev[-1] >= revolution - 1e-9 else np.nan)
+            rows.append(dict(case=Path(p).stem, n_fluid=int(a["n_fluid_particles"]),
+                             n_total=int(a["n_total_particles"]), scheme=a["scheme"],
+                             beta_t=float(a["beta_t"]), value=D, steps=int(a["steps"]),
+                             wall_time_s=float(a["wall_time_s"]), status=status))
     return pd.DataFrame(rows)
 
 
-def cost_per_particle_step(path):
-    """One-thread us per particle-step of each scheme (benchmarks/throughput.py)."""
-    cost = {"recoupled": 1.4, "standard": 1.3}  # fallback: figures measured here
-    try:
-        import json
-        for r in json.load(open(path))["results"]:
-            if r["threads"] == 1 and r["particles_requested"] == 6200:
-                cost[r["scheme"]] = r["us_per_particle_step"]
-    except (OSError, KeyError, ValueError):
-        pass
-    return cost
+def load_spheric6(paths, reference_dir):
+    sys.path.insert(0, str(REPO / "src"))
+    from sphsolver import spheric6
+    rows = []
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            ds.load()
+        a = ds.attrs
+        status = _status(a)
+        mad = np.nan
+        if status == "complete":
+            ref = spheric6.read_reference(reference_dir, float(a["reynolds_number"]))
+            mad = spheric6.metrics(ds, ref)["mad_percent"]
+        rows.append(dict(case=Path(p).stem, n_fluid=int(a["n_fluid"]),
+                         n_total=int(a.get("n_total", a["n_fluid"])), scheme=a["scheme"],
+                         beta_t=float(a["beta_t"]), value=mad, error=mad,
+                         steps=int(a["steps"]), wall_time_s=float(a["wall_time_s"]),
+                         status=status))
+    return pd.DataFrame(rows)
 
 
 def pareto(df):
-    """Rows no other row beats in both error and wall time."""
+    """Rows no other row beats in both error and run time (diverged rows: never)."""
+    ok = df.error.notna()
     keep = []
-    for i, r in df.iterrows():
-        dominated = ((df.error <= r.error) & (df.wall_time_s <= r.wall_time_s) &
-                     ((df.error < r.error) | (df.wall_time_s < r.wall_time_s))).any()
+    for _, r in df.iterrows():
+        if not np.isfinite(r.error):
+            keep.append(False)
+            continue
+        other = df[ok]
+        dominated = ((other.error <= r.error) & (other.wall_time_s <= r.wall_time_s)
+                     & ((other.error < r.error) | (other.wall_time_s < r.wall_time_s))).any()
         keep.append(not dominated)
     return np.array(keep)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", nargs="+", required=True)
-    ap.add_argument("--revolution", type=float, default=4.0)
-    ap.add_argument("--out-md", required=True)
-    ap.add_argument("--out-csv", required=True)
-    ap.add_argument("--out-png", required=True)
-    ap.add_argument("--throughput", default="results/benchmarks/throughput.json",
-                    help="benchmark file giving the cost per particle-step")
-    a = ap.parse_args(argv)
-    df = load(a.cases, a.revolution)
-    cost = cost_per_particle_step(a.throughput)
-    df["wall_time_s"] = [1e-6 * cost[r.scheme] * r.steps * r.n_total for r in df.itertuples()]
-    ref = df.sort_values(["particles", "beta_t"], ascending=[False, True])
-    ref = ref[ref.scheme == "recoupled"].iloc[0] if (ref.scheme == "recoupled").any() else ref.iloc[0]
-    df["error"] = (df.D - ref.D).abs()
-    df["pareto"] = pareto(df)
-    df = df.sort_values("wall_time_s")
-    df.to_csv(a.out_csv, index=False)
-    with open(a.out_md, "w") as f:
-        f.write(f"Mixing index D at revolution {a.revolution:g}, circular co-rotating mixer; "
-                f"reference: {ref.case} (D = {ref.D:.4f}).\n\n")
-        f.write(df[["case", "n_fluid", "scheme", "beta_t", "D", "error", "steps",
-                    "wall_time_s", "measured_wall_s", "pareto"]].to_markdown(index=False,
-                                                                            floatfmt=".4g"))
-        f.write("\n\nwall_time_s: steps x particles x the one-thread cost per particle-step "
-                f"of benchmarks/throughput.py ({cost['recoupled']:.2f} us recoupled, "
-                f"{cost['standard']:.2f} us standard); measured_wall_s: as run, on a shared "
-                "machine.\n")
-        f.write("\n")
+def observed_order(df, ref):
+    """Order p of |D_n - D_ref| ~ dx^p over the reference's ladder (dx ~ n^-1/2)."""
+    lad = df[(df.scheme == ref.scheme) & np.isclose(df.beta_t, ref.beta_t)
+             & (df.n_fluid < ref.n_fluid) & (df.error > 0)].sort_values("n_fluid")
+    if len(lad) < 2:
+        return np.nan
+    dx = lad.n_fluid.values ** -0.5
+    return float(np.polyfit(np.log(dx), np.log(lad.error.values), 1)[0])
+
+
+def plot(df, png, ylabel):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    colours = {0.125: "tab:blue", 0.25: "tab:orange", 0.4: "tab:green", 0.5: "tab:red"}
+    floor = 0.5 * df.error[df.error > 0].min() if (df.error > 0).any() else 1e-3
     for scheme, mk in (("recoupled", "o"), ("standard", "s")):
-        for bt, col in ((0.125, "tab:blue"), (0.25, "tab:orange"), (0.4, "tab:green")):
+        for bt in sorted(set(df.beta_t)):
             sub = df[(df.scheme == scheme) & np.isclose(df.beta_t, bt)]
-            if len(sub):
-                ax.scatter(sub.wall_time_s, sub.error.clip(lower=1e-5), marker=mk, c=col,
-                           label=f"{scheme}, beta_t={bt:g}")
-                for _, r in sub.iterrows():
-                    ax.annotate(str(r.n_fluid), (r.wall_time_s, max(r.error, 1e-5)), fontsize=7)
+            if not len(sub):
+                continue
+            col = colours.get(round(bt, 3), "tab:gray")
+            ok = sub[sub.error.notna()]
+            ax.scatter(ok.wall_time_s, ok.error.clip(lower=floor), marker=mk, c=col,
+                       label=f"{scheme}, beta_t = {bt:g}")
+            bad = sub[sub.error.isna()]
+            if len(bad):
+                ax.scatter(bad.wall_time_s, np.full(len(bad), floor), marker="x", c=col,
+                           label=f"{scheme}, beta_t = {bt:g}: diverged")
+            for _, r in sub.iterrows():
+                y = r.error if np.isfinite(r.error) else floor
+                ax.annotate(str(r.n_fluid), (r.wall_time_s, max(y, floor)), fontsize=7,
+                            xytext=(3, 2), textcoords="offset points")
     front = df[df.pareto].sort_values("wall_time_s")
-    ax.plot(front.wall_time_s, front.error.clip(lower=1e-5), "k--", lw=0.8, label="Pareto front")
+    ax.plot(front.wall_time_s, front.error.clip(lower=floor), "k--", lw=0.8,
+            label="Pareto front")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("run time on one core [s] (work x benchmarked cost)")
-    ax.set_ylabel(f"|D - D_ref| at revolution {a.revolution:g}")
+    ax.set_xlabel("wall time of the run, one thread [s]")
+    ax.set_ylabel(ylabel)
     ax.legend(fontsize=7)
+    ax.grid(True, which="both", lw=0.3, alpha=0.5)
     fig.tight_layout()
-    fig.savefig(a.out_png, dpi=120)
+    fig.savefig(png, dpi=120)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("kind", choices=("mixer", "spheric6"))
+    ap.add_argument("--cases", nargs="+", required=True)
+    ap.add_argument("--revolution", type=float, default=15.0, help="mixer: revolution of D")
+    ap.add_argument("--reference-dir", type=Path,
+                    default=REPO.parent / "shared" / "reference" / "spheric6",
+                    help="spheric6: folder of the benchmark's Force_Re*.dat")
+    ap.add_argument("--out-md", required=True)
+    ap.add_argument("--out-csv", required=True)
+    ap.add_argument("--out-png", required=True)
+    a = ap.parse_args(argv)
+    if a.kind == "mixer":
+        df = load_mixer(a.cases, a.revolution)
+        done = df[df.value.notna()]
+        if not len(done):
+            raise SystemExit("front.py: no run completed; nothing to compare")
+        ref = done.sort_values(["n_fluid", "beta_t"], ascending=[False, True])
+        ref = (ref[ref.scheme == "recoupled"] if (ref.scheme == "recoupled").any() else ref).iloc[0]
+        df["error"] = 100.0 * (df.value / ref.value - 1.0).abs()
+        head = (f"Mixing index D at revolution {a.revolution:g} of the circular co-rotating "
+                f"mixer (Re 3.94) against the finest run, {ref.case} (D = {ref.value:.4f}); "
+                "error = |D / D_ref - 1| in %.")
+        ylabel = f"|D / D_ref - 1| at revolution {a.revolution:g} [%]"
+        cols = ["case", "n_fluid", "scheme", "beta_t", "value", "error", "steps",
+                "wall_time_s", "status", "pareto"]
+        names = {"value": "D", "error": "error [%]"}
+    else:
+        df = load_spheric6(a.cases, a.reference_dir)
+        head = ("SPHERIC test 6: MAD of C_D from the reference over t in [1.5, 8] s, in % "
+                "of the reference mean (sphsolver.spheric6).")
+        ylabel = "MAD of C_D from the reference [%]"
+        cols = ["case", "n_fluid", "scheme", "beta_t", "error", "steps", "wall_time_s",
+                "status", "pareto"]
+        names = {"error": "MAD [%]"}
+    df["pareto"] = pareto(df)
+    df = df.sort_values("wall_time_s")
+    df.to_csv(a.out_csv, index=False)
+    md = df[cols].rename(columns=names)
+    md["status"] = md["status"].str.replace("|", "\\|", regex=False)  # table cell
+    with open(a.out_md, "w") as f:
+        f.write(head + "\n\n")
+        f.write(md.to_markdown(index=False, floatfmt=".4g"))
+        f.write("\n\nwall_time_s: measured, one thread per run, two runs at a time on 2 cores.\n")
+        if a.kind == "mixer":
+            p = observed_order(df, ref)
+            if np.isfinite(p):
+                f.write(f"\nObserved order of |D - D_ref| in dx over the {ref.scheme}, "
+                        f"beta_t = {ref.beta_t:g} ladder: {p:.2f}.\n")
+    plot(df, a.out_png, ylabel)
+    print(open(a.out_md).read())
 
 
 if __name__ == "__main__":

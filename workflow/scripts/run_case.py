@@ -97,6 +97,11 @@ def build_parser():
                      help="also write ParaView (VTK) particle files to DIR at the snapshots")
     out.add_argument("--checkpoint-minutes", type=float, default=5.0, metavar="MIN",
                      help="wall-time minutes between checkpoints, >= 0 (0 disables checkpoints)")
+    out.add_argument("--keep-diverged", action="store_true",
+                     help="if the watchdog stops the run, write what was computed to --output "
+                          "(its 'status' attribute holds the diagnosis) and exit 0, for "
+                          "studies in which a diverged run is a result; by default it goes "
+                          "to <output stem>.partial.nc and the exit status is 1")
     out.add_argument("--resume", action="store_true",
                      help="continue from this case's checkpoint if one exists "
                           "(otherwise start from t = 0)")
