@@ -102,7 +102,7 @@ def test_factorial_limit_runs_fine_levels_with_defaults_only(tmp_path):
     out = r.stdout + r.stderr
     assert r.returncode == 0, out
     names = {w for w in out.split() if w.startswith("/tmp/never-written/cases/")}
-    stems = {Path(n).name for n in names}
+    stems = {Path(n.rstrip(",")).name for n in names}
     # 2 x 2 at 800 particles, only the defaults (recoupled, beta_t 0.4) at 1600
     assert stems == {f"circular-co-re3.94-n800-{s}-bt{b}.nc" for s in ("recoupled", "standard")
                      for b in ("0.25", "0.4")} | {"circular-co-re3.94-n1600-recoupled-bt0.4.nc"}
@@ -385,6 +385,7 @@ def _set_attrs(path, **attrs):
 
 
 def test_errorbars_script_bar_follows_the_formula(tmp_path):
+    (tmp_path / "fine").mkdir()
     fine, series = make_synthetic_study(tmp_path / "fine")
     coarse_dir = tmp_path / "coarse" / "cases"
     coarse_dir.mkdir(parents=True)
