@@ -121,7 +121,9 @@ def test_errorbars_target_runs_the_sweep_at_the_coarse_resolution():
                 assert f"cases/{g}-{rot}-re{re_value}-n1500.nc" in out, out
                 assert f"cases/{g}-{rot}-re{re_value}.nc" in out
     assert out.count("--particles 1500") == 12 and out.count("--particles 6200") == 12
-    assert "--keep-diverged" not in out
+    # a diverged coarse run is a finding of the study (no bar), the sweep's runs must complete
+    cmds = [l for l in out.splitlines() if "workflow/scripts/run_case.py" in l]
+    assert all(("--keep-diverged" in c) == ("--particles 1500" in c) for c in cmds), out
 
 
 @needs_snakemake
@@ -406,6 +408,10 @@ def test_errorbars_script_bar_follows_the_formula(tmp_path):
                 coarse.append(path)
     for f in fine:
         _set_attrs(f, n_fluid_particles=6200)
+    # a coarse run the watchdog stopped (kept by --keep-diverged): no bar, a note
+    _set_attrs(coarse_dir / "twin-counter-re7.88-n3100.nc",
+               status="diverged: simulation diverged at step 617, t = 0.0132 s: density error "
+                      "|rho/rho0 - 1| = 0.112 above 0.1 (fluid particle 777 at x = 0, y = 0)")
     es = load_script("errorbars")
     out = tmp_path / "eb"
     es.main(["--fine", *map(str, fine), "--coarse", *map(str, coarse), "--out-md",
@@ -415,14 +421,18 @@ def test_errorbars_script_bar_follows_the_formula(tmp_path):
     factor = 1.0 / (math.sqrt(2.0) - 1.0)
     for row in df.itertuples():
         g, rot, _ = row.case.split("-")
+        if row.case == "twin-counter-re7.88":
+            assert np.isnan(row.eps_bar_percent) and "step 617" in row.note
+            assert "fluid particle" not in row.note
+            continue
         kf, kr = decay_rate(g, rot, row.re), decay_rate("circular", "co", row.re)
         e_f = 100 * (1 - math.exp(-15 * kf) / math.exp(-15 * kr))
         kc = kf * (1.1 if (g, rot) != ("circular", "co") else 1.0)
         e_c = 100 * (1 - math.exp(-15 * kc) / math.exp(-15 * kr))
         assert abs(row.eps_percent - e_f) < 0.05 * abs(e_f) + 1e-9
         assert abs(row.eps_bar_percent - abs(e_f - e_c) * factor) < 0.05 * abs(e_f - e_c) * factor + 1e-9
-    md = (str(out) + ".md")
-    assert "0 (reference)" in open(md).read()
+    md = open(str(out) + ".md").read()
+    assert "0 (reference)" in md and "no bar: coarse run diverged" in md
 
 
 def test_front_script_measures_error_and_pareto_set(tmp_path):

@@ -127,7 +127,9 @@ def error_bar_files():
 
 
 def keep_diverged_flag(wildcards):
-    return "--keep-diverged" if config["keep_diverged"] else ""
+    # in the error-bar sweep a diverged coarse run is a finding (no bar), not a failure
+    keep = config["keep_diverged"] or case_name(wildcards) in ERROR_BAR_CASES
+    return "--keep-diverged" if keep else ""
 
 
 def final_targets():

@@ -29,6 +29,21 @@ def table(paths, target):
     return aggregate.build_table([aggregate.load_case(p) for p in paths], target)
 
 
+def complete_and_diverged(paths):
+    """Split case files into complete ones and {case key: status} of the others."""
+    import xarray as xr
+    ok, bad = [], {}
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            a = dict(ds.attrs)
+        status = str(a.get("status", "complete"))
+        if status == "complete":
+            ok.append(p)
+        else:
+            bad[(a["geometry"], a["rotation"], round(float(a["re"]), 6))] = status
+    return ok, bad
+
+
 def key(row):
     return (row.geometry, row.rotation, round(float(row.re), 6))
 
@@ -43,13 +58,24 @@ def main(argv=None):
     ap.add_argument("--out-md", required=True)
     ap.add_argument("--out-csv", required=True)
     a = ap.parse_args(argv)
-    fine, coarse = table(a.fine, a.revolution), table(a.coarse, a.revolution)
+    fine = table(a.fine, a.revolution)
+    coarse_ok, coarse_bad = complete_and_diverged(a.coarse)
+    coarse = table(coarse_ok, a.revolution)
     cmap = {key(r): r for r in coarse.itertuples(index=False)}
     rows = []
     for r in fine.itertuples(index=False):
         c = cmap.get(key(r))
+        if c is None and key(r) in coarse_bad:
+            rows.append(dict(case=r.case, re=r.re, n_fine=int(r.n_fluid_particles),
+                             n_coarse=np.nan, D=r.mixing_index, D_coarse=np.nan, D_bar=np.nan,
+                             eps_percent=r.eps_percent, eps_coarse_percent=np.nan,
+                             eps_bar_percent=np.nan, eps_paper_percent=r.eps_paper_percent,
+                             note="coarse run " + coarse_bad[key(r)].split(" (fluid particle")[0]))
+            continue
         if c is None:
             raise SystemExit(f"errorbars.py: no coarse case for {r.case}")
+        if not np.isfinite(c.eps_percent):
+            raise SystemExit(f"errorbars.py: the coarse reference of {r.case} did not complete")
         ratio = math.sqrt(float(r.n_fluid_particles) / float(c.n_fluid_particles))
         factor = 1.0 / (ratio ** a.order - 1.0)
         d_eps = r.eps_percent - c.eps_percent
@@ -59,7 +85,7 @@ def main(argv=None):
                          D_bar=abs(r.mixing_index - c.mixing_index) * factor,
                          eps_percent=r.eps_percent, eps_coarse_percent=c.eps_percent,
                          eps_bar_percent=abs(d_eps) * factor if r.case != r.reference_case
-                         else 0.0, eps_paper_percent=r.eps_paper_percent))
+                         else 0.0, eps_paper_percent=r.eps_paper_percent, note=""))
     df = pd.DataFrame(rows)
     df.to_csv(a.out_csv, index=False)
 
@@ -67,12 +93,17 @@ def main(argv=None):
         return "" if not np.isfinite(v) else format(v, spec)
 
     lines = [f"# Table 1 with resolution error bars (revolution {a.revolution:g})", "",
-             f"eps at {df.n_fine.iloc[0]} and {df.n_coarse.iloc[0]} fluid particles; the bar "
+             f"eps at {df.n_fine.iloc[0]} and {int(df.n_coarse.dropna().iloc[0])} fluid particles; the bar "
              f"is |eps_fine - eps_coarse| / (r^p - 1), r = sqrt(N_fine / N_coarse), "
              f"p = {a.order:g} (likewise for D).", "",
              "| case | Re | D | D coarse | eps [%] | eps coarse [%] | paper [%] | paper within bar |",
              "|---|---|---|---|---|---|---|---|"]
     for r in df.itertuples(index=False):
+        if r.note:
+            lines.append(f"| {r.case} | {r.re:g} | {r.D:.4f} | - | {r.eps_percent:.1f} (no bar: "
+                         f"{r.note.replace('|', chr(92) + '|')}) | - | "
+                         f"{f(r.eps_paper_percent, '.1f')} | |")
+            continue
         ref = r.eps_bar_percent == 0.0 and abs(r.eps_percent) < 1e-12
         within = "" if ref or not np.isfinite(r.eps_paper_percent) else (
             "yes" if abs(r.eps_paper_percent - r.eps_percent) <= r.eps_bar_percent else "no")
