@@ -123,6 +123,7 @@ def test_errorbars_target_runs_the_sweep_at_the_coarse_resolution():
     assert out.count("--particles 1500") == 12 and out.count("--particles 6200") == 12
     # a diverged coarse run is a finding of the study (no bar), the sweep's runs must complete
     cmds = [l for l in out.splitlines() if "workflow/scripts/run_case.py" in l]
+    assert len(cmds) == 24, out
     assert all(("--keep-diverged" in c) == ("--particles 1500" in c) for c in cmds), out
 
 
