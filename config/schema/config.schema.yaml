@@ -174,7 +174,7 @@ properties:
     required: [re, resolutions, schemes, beta_ts, factorial_max_particles, t_end]
     default:
       re: 100
-      resolutions: [5000, 10000, 20000, 40000]
+      resolutions: [5000, 10000, 20000, 30000, 40000]
       schemes: [recoupled, standard]
       beta_ts: [0.25, 0.4]
       factorial_max_particles: 20000

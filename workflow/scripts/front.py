@@ -105,23 +105,28 @@ def plot(df, png, ylabel):
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     colours = {0.125: "tab:blue", 0.25: "tab:orange", 0.4: "tab:green", 0.5: "tab:red"}
     floor = 0.5 * df.error[df.error > 0].min() if (df.error > 0).any() else 1e-3
-    for scheme, mk in (("recoupled", "o"), ("standard", "s")):
+    for scheme, mk, bad_mk in (("recoupled", "o", "x"), ("standard", "s", "+")):
         for bt in sorted(set(df.beta_t)):
             sub = df[(df.scheme == scheme) & np.isclose(df.beta_t, bt)]
             if not len(sub):
                 continue
             col = colours.get(round(bt, 3), "tab:gray")
             ok = sub[sub.error.notna()]
-            ax.scatter(ok.wall_time_s, ok.error.clip(lower=floor), marker=mk, c=col,
-                       label=f"{scheme}, beta_t = {bt:g}")
+            if len(ok):
+                ax.scatter(ok.wall_time_s, ok.error.clip(lower=floor), marker=mk, c=col,
+                           label=f"{scheme}, beta_t = {bt:g}")
             bad = sub[sub.error.isna()]
             if len(bad):
-                ax.scatter(bad.wall_time_s, np.full(len(bad), floor), marker="x", c=col,
-                           label=f"{scheme}, beta_t = {bt:g}: diverged")
+                ax.scatter(bad.wall_time_s, np.full(len(bad), floor), marker=bad_mk, c=col, s=60,
+                           label=f"{scheme}, beta_t = {bt:g}: stopped by the watchdog")
             for _, r in sub.iterrows():
                 y = r.error if np.isfinite(r.error) else floor
                 ax.annotate(str(r.n_fluid), (r.wall_time_s, max(y, floor)), fontsize=7,
                             xytext=(3, 2), textcoords="offset points")
+    if df.error.isna().any():
+        ax.axhline(floor, color="0.7", lw=0.5)
+        ax.annotate("stopped runs (no error), at their run time", (0.02, 0.02),
+                    xycoords="axes fraction", fontsize=7, color="0.4")
     front = df[df.pareto].sort_values("wall_time_s")
     ax.plot(front.wall_time_s, front.error.clip(lower=floor), "k--", lw=0.8,
             label="Pareto front")
