@@ -59,8 +59,9 @@ shiftings: []     # e.g. [0.0, 0.05]
 # Revolution at which the table reports mixing index and improvement (paper: 15).
 table_revolution: 15
 
-# Step budget of each run of the stability matrix (`snakemake stability`).
-stability_steps: 600
+# Step budget of each run of the stability matrix (`snakemake stability`): 62
+# runs, about 10 min on one core.
+stability_steps: 3000
 # Where results (cases, table, figures, benchmarks) and logs are written.
 results_dir: results
 logs_dir: logs

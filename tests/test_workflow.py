@@ -472,6 +472,10 @@ def test_front_script_measures_error_and_pareto_set(tmp_path):
                                         "c-n1600-recoupled-bt0.4", "c-n3200-recoupled-bt0.4"}
     md = open(f"{out}.md").read()
     assert "\\|rho/rho0 - 1\\|" in md  # pipes escaped inside the table cell
+    # ladder 0.30, 0.26, 0.25 at 800, 1600, 3200: dD = -0.04, -0.01, ratio of dx sqrt(2)
+    p = math.log(4.0) / math.log(math.sqrt(2.0))
+    d_inf = 0.25 - 0.01 / (math.sqrt(2.0) ** p - 1.0)
+    assert f"observed order {p:.2f}" in md and f"D_inf = {d_inf:.4f}" in md
     assert (tmp_path / "front.png").stat().st_size > 1000
 
 

@@ -88,14 +88,26 @@ def pareto(df):
     return np.array(keep)
 
 
-def observed_order(df, ref):
-    """Order p of |D_n - D_ref| ~ dx^p over the reference's ladder (dx ~ n^-1/2)."""
+def ladder_convergence(df, ref):
+    """Observed order and Richardson estimate of D over the reference's resolution ladder.
+
+    Levels of the reference's scheme and beta_t, dx ~ n^-1/2.  From the last
+    three levels: p = ln(dD_1 / dD_2) / ln(dx_1 / dx_2) with dD the changes
+    between consecutive levels, and D_inf = D_N + dD_2 / ((dx_1/dx_2)^p - 1).
+    Returns (p, D_inf, list of (n, D)), or None with fewer than three levels.
+    """
     lad = df[(df.scheme == ref.scheme) & np.isclose(df.beta_t, ref.beta_t)
-             & (df.n_fluid < ref.n_fluid) & (df.error > 0)].sort_values("n_fluid")
-    if len(lad) < 2:
-        return np.nan
-    dx = lad.n_fluid.values ** -0.5
-    return float(np.polyfit(np.log(dx), np.log(lad.error.values), 1)[0])
+             & df.value.notna()].sort_values("n_fluid")
+    if len(lad) < 3:
+        return None
+    n = lad.n_fluid.values[-3:].astype(float)
+    D = lad.value.values[-3:]
+    d1, d2 = D[1] - D[0], D[2] - D[1]
+    if d1 == 0 or d2 == 0 or np.sign(d1) != np.sign(d2):
+        return np.nan, np.nan, list(zip(lad.n_fluid, lad.value))
+    r = np.sqrt(n[2] / n[1])
+    p = float(np.log(abs(d1) / abs(d2)) / np.log(np.sqrt(n[1] / n[0])))
+    return p, float(D[2] + d2 / (r ** p - 1.0)), list(zip(lad.n_fluid, lad.value))
 
 
 def plot(df, png, ylabel):
@@ -185,10 +197,14 @@ def main(argv=None):
         f.write(md.to_markdown(index=False, floatfmt=".4g"))
         f.write("\n\nwall_time_s: measured, one thread per run, two runs at a time on 2 cores.\n")
         if a.kind == "mixer":
-            p = observed_order(df, ref)
-            if np.isfinite(p):
-                f.write(f"\nObserved order of |D - D_ref| in dx over the {ref.scheme}, "
-                        f"beta_t = {ref.beta_t:g} ladder: {p:.2f}.\n")
+            conv = ladder_convergence(df, ref)
+            if conv is not None and np.isfinite(conv[0]):
+                p, d_inf, lad = conv
+                f.write(f"\nConvergence over the {ref.scheme}, beta_t = {ref.beta_t:g} ladder "
+                        f"(last three levels): observed order {p:.2f} in dx, Richardson "
+                        f"estimate D_inf = {d_inf:.4f}; error of each level against it: "
+                        + ", ".join(f"{int(k):,}: {100 * abs(v / d_inf - 1):.1f} %"
+                                    for k, v in lad) + ".\n")
     plot(df, a.out_png, ylabel)
     print(open(a.out_md).read())
 
