@@ -110,11 +110,14 @@ def ladder_convergence(df, ref):
     return p, float(D[2] + d2 / (r ** p - 1.0)), list(zip(lad.n_fluid, lad.value))
 
 
-def plot(df, png, ylabel):
+def plot(df, png, ylabel, title=""):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    df = df[~(df.error == 0)]  # the reference itself (no error to plot): named in the title
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    if title:
+        ax.set_title(title, fontsize=9)
     colours = {0.125: "tab:blue", 0.25: "tab:orange", 0.4: "tab:green", 0.5: "tab:red"}
     floor = 0.5 * df.error[df.error > 0].min() if (df.error > 0).any() else 1e-3
     for scheme, mk, bad_mk in (("recoupled", "o", "x"), ("standard", "s", "+")):
@@ -205,7 +208,8 @@ def main(argv=None):
                         f"estimate D_inf = {d_inf:.4f}; error of each level against it: "
                         + ", ".join(f"{int(k):,}: {100 * abs(v / d_inf - 1):.1f} %"
                                     for k, v in lad) + ".\n")
-    plot(df, a.out_png, ylabel)
+    plot(df, a.out_png, ylabel,
+         f"reference: {ref.case} (D = {ref.value:.4f})" if a.kind == "mixer" else "")
     print(open(a.out_md).read())
 
 
