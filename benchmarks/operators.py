@@ -7,7 +7,6 @@ call so that Numba compilation is excluded):
   build        neighbours.build (a fresh single search, as the API offers it)
   refresh      NeighbourSearch.update with the solver's Verlet skin (0.2 h) and
                unchanged positions: the per-step cost between two searches
-               (only if the installed sphsolver has NeighbourSearch)
   B+B^         operators.correction_tensors
   gradient     operators.gradient of one scalar
   laplacian    operators.laplacian of one scalar (its gradient given)
@@ -105,21 +104,16 @@ def bench_size(n_req, repeats, threads, jitter, seed):
                                           nl.gy, V, Bh, f, grad),
         "divergence": lambda: op.divergence(n, nl.start, nl.j, nl.gx, nl.gy, V, B, u, v),
     }
-    if hasattr(op, "gradient_laplacian"):
-        _, _, E, _ = op.corrections(n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.w, nl.gx, nl.gy, V)
-        m_, rho_, none = V * 1000.0, np.full(n, 1000.0), np.empty((0, n))
-        calls["corrections"] = lambda: op.corrections(n, nl.start, nl.j, nl.rx, nl.ry, nl.r,
-                                                      nl.w, nl.gx, nl.gy, V)
-        calls["grad+lap"] = lambda: op.gradient_laplacian(n, nl.start, nl.j, nl.rx, nl.ry, nl.r,
-                                                          nl.gx, nl.gy, V, B, Bh, E, f, m_,
-                                                          rho_, none)
-    if hasattr(neighbours, "NeighbourSearch"):
-        try:
-            search = neighbours.NeighbourSearch(h, lo, hi, skin=SKIN * h)
-            search.update(x, y)
-            calls["refresh"] = lambda: search.update(x, y)
-        except TypeError:  # API changed: skip the optional row
-            pass
+    _, _, E, _ = op.corrections(n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.w, nl.gx, nl.gy, V)
+    m_, rho_, none = V * 1000.0, np.full(n, 1000.0), np.empty((0, n))
+    calls["corrections"] = lambda: op.corrections(n, nl.start, nl.j, nl.rx, nl.ry, nl.r,
+                                                  nl.w, nl.gx, nl.gy, V)
+    calls["grad+lap"] = lambda: op.gradient_laplacian(n, nl.start, nl.j, nl.rx, nl.ry, nl.r,
+                                                      nl.gx, nl.gy, V, B, Bh, E, f, m_,
+                                                      rho_, none)
+    search = neighbours.NeighbourSearch(h, lo, hi, skin=SKIN * h)
+    search.update(x, y)
+    calls["refresh"] = lambda: search.update(x, y)
 
     m = nl.n_entries
     out = dict(n=n, dx=dx, h=h, n_entries=m, entries_per_particle=m / n, threads=threads,
