@@ -60,7 +60,6 @@ import numba as nb
 import numpy as np
 
 from .kernel import wendland_dwdr, wendland_w
-from .operators import bonet_lok_inverse
 
 PRESSURE_MODES = {"shepard": 0, "linear": 1}
 
@@ -202,7 +201,15 @@ def _surface_values(ex, ey, enx, eny, eu, ev, egx, egy, fx, fy, fu, fv, fp, frho
                 pe = (b0 * (a11 * a22 - a12 * a12) - a01 * (b1 * a22 - a12 * b2)
                       + a02 * (b1 * a12 - a11 * b2)) / det3
         p[e] = pe
-        b11, b12, b21, b22 = bonet_lok_inverse(m11, m12, m21, m22)
+        det = m11 * m22 - m12 * m21
+        scale = 0.5 * (abs(m11) + abs(m22))
+        if scale > 0.0 and abs(det) > 1e-6 * scale * scale:
+            b11 = -m22 / det
+            b12 = m12 / det
+            b21 = m21 / det
+            b22 = -m11 / det
+        else:
+            b11, b12, b21, b22 = 1.0, 0.0, 0.0, 1.0
         G[e, 0] = b11 * gu0 + b12 * gu1
         G[e, 1] = b21 * gu0 + b22 * gu1
         G[e, 2] = b11 * gv0 + b12 * gv1

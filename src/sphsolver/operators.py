@@ -26,20 +26,6 @@ SINGULAR_TOL = 1e-6
 FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
 
-@nb.njit(cache=True, inline="always")
-def bonet_lok_inverse(m11, m12, m21, m22):
-    """B = -M^-1 of the moment matrix M = sum_j V_j r_ij (x) dW_ij (eq. 6).
-
-    The identity where M is singular or near-singular (relative determinant
-    below SINGULAR_TOL): the gradient falls back to its uncorrected form.
-    """
-    det = m11 * m22 - m12 * m21
-    scale = 0.5 * (abs(m11) + abs(m22))
-    if scale > 0.0 and abs(det) > SINGULAR_TOL * scale * scale:
-        return -m22 / det, m12 / det, m21 / det, -m11 / det
-    return 1.0, 0.0, 0.0, 1.0
-
-
 def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
     """Bonet-Lok matrix B (eq. 6) and Fatehi-Manzari Laplacian tensor B^ (eq. 9).
 
@@ -127,7 +113,16 @@ def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V):
             csy += xy * wy
             c2x += yy * wx
             c2y += yy * wy
-        b11, b12, b21, b22 = bonet_lok_inverse(m11, m12, m21, m22)
+        # B = -M^-1
+        det = m11 * m22 - m12 * m21
+        scale = 0.5 * (abs(m11) + abs(m22))
+        if abs(det) > SINGULAR_TOL * scale * scale and scale > 0.0:
+            b11 = -m22 / det
+            b12 = m12 / det
+            b21 = m21 / det
+            b22 = -m11 / det
+        else:
+            b11, b12, b21, b22 = 1.0, 0.0, 0.0, 1.0
         B[i, 0] = b11
         B[i, 1] = b12
         B[i, 2] = b21
