@@ -29,7 +29,8 @@ def runs():
     out = {}
     for geom, rot in MIXERS:
         scn = build_mixer(geometry=geom, rotation=rot, re=3.94, sc=1000.0, particles=1500,
-                          revolutions=15.0, scene_file=None, spin_up_rev=0.25)
+                          revolutions=15.0, scene_file=None, spin_up_rev=0.25,
+                          mach=0.1)   # the c0 the reference was written with
         sim = Simulation(scn, SolverOptions(scheme="recoupled", beta_t=0.4, shifting=0.05,
                                             conservative_diffusion=True,
                                             max_density_error=0.10))

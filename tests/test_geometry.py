@@ -169,7 +169,12 @@ def test_blade_motions():
         assert bl.motion.centre == pytest.approx((-0.5 * 0.00035, 0.0))
         assert br.motion.centre == pytest.approx((0.5 * 0.00035, 0.0))
         assert bl.motion.omega == pytest.approx(w) and br.motion.omega == pytest.approx(sign * w)
-    assert co.c0 == pytest.approx(10 * w * 0.00035 / 2)
+    # c0 from the viscous pressure in the tip-wall gap (sphsolver.soundspeed):
+    # c0^2 = nu U L / l^2 / delta, l = R - 0.5 L - |tip corner| from the hub
+    L, U, W = 0.00035, w * 0.00035 / 2, 1 / 9
+    gap = (R_CIRCLE - 0.5 - math.hypot(0.5, 0.5 * W)) * L
+    assert co.params["c0_criterion"] == "lubrication"
+    assert co.c0 == pytest.approx(math.sqrt(1e-6 * U * L / gap ** 2 / 0.01), rel=2e-3)
     assert co.h == pytest.approx(2.5 * co.dx)
     assert co.alpha == pytest.approx(1e-6 / 1000)
 

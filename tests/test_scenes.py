@@ -42,11 +42,11 @@ def test_unknown_scene_names_the_registered_ones():
 
 @pytest.mark.parametrize("rotation, ratio", [("counter", 2.0), ("co", 0.5)])
 def test_speed_ratio_turns_the_second_blade_faster(rotation, ratio):
-    """omega2 = +-ratio omega1; the faster blade's tip speed sets c0 (Mach 0.1)."""
+    """omega2 = +-ratio omega1; at a given Mach the faster blade's tip speed sets c0."""
     from sphsolver.scenes.mixer import build_mixer
-    base = build_mixer("twin", rotation, 3.94, particles=800, hub_separation=1.3)
+    base = build_mixer("twin", rotation, 3.94, particles=800, hub_separation=1.3, mach=0.1)
     sc = build_mixer("twin", rotation, 3.94, particles=800, speed_ratio=ratio,
-                     hub_separation=1.3)
+                     hub_separation=1.3, mach=0.1)
     w1, w2 = sc.params["blade_left_omega"], sc.params["blade_right_omega"]
     assert w1 == base.params["blade_left_omega"]
     assert w2 == pytest.approx((1 if rotation == "co" else -1) * ratio * w1, rel=1e-12)

@@ -12,7 +12,7 @@ physics:
   L: 0.00035        # blade length [m]
   nu: 1.0e-6        # kinematic viscosity [m^2/s]
   rho0: 1000.0      # reference density [kg/m^3]
-  mach: 0.1         # tip speed (omega L / 2) / sound speed
+  density_variation: 0.01  # |rho/rho0 - 1| allowed: sets c0 (sphsolver.soundspeed); a mach: key wins
   sc: 1000.0        # Schmidt number nu / alpha
 chamber:
   type: circle

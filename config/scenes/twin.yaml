@@ -12,7 +12,7 @@ physics:
   L: 0.00035
   nu: 1.0e-6
   rho0: 1000.0
-  mach: 0.1
+  density_variation: 0.01
   sc: 1000.0
 chamber:
   type: twin_circles

@@ -121,9 +121,14 @@ def build_parser(prog="sphsolver-case"):
                           "correction of eq. 34, as printed (not bounded: C left [0, 1] "
                           "over 15 revolutions)")
     num.add_argument("--mach", type=float, default=None, metavar="MA",
-                     help="Mach number of the fastest blade tip, c0 = tip speed / MA, > 0 "
-                          "(default: the scene's, 0.1; with --scene, the file's); a sweep "
-                          "takes it as an extra axis (config/convergence_mach.yaml)")
+                     help="Mach number of the fastest blade tip, c0 = tip speed / MA, > 0; "
+                          "wins over --density-variation (default: none, c0 from the "
+                          "blades' pressures); a sweep takes it as an extra axis "
+                          "(config/convergence_mach.yaml)")
+    num.add_argument("--density-variation", type=float, default=None, metavar="DELTA",
+                     help="density variation |rho/rho0 - 1| that sets c0 from the largest "
+                          "pressure the blades make, in (0, 1) (sphsolver.soundspeed; "
+                          "default: the scene's, 0.01)")
     num.add_argument("--threads", type=int, default=1, metavar="N",
                      help="Numba threads for this case, >= 1")
 
@@ -202,6 +207,9 @@ def validate_args(args):
     check("--threads", args.threads, lambda v: v >= 1, "an integer >= 1")
     if args.mach is not None:
         check("--mach", args.mach, lambda v: v > 0 and math.isfinite(v), "a number > 0")
+    if args.density_variation is not None:
+        check("--density-variation", args.density_variation, lambda v: 0 < v < 1,
+              "a number in (0, 1)")
 
     if args.snapshots is not None:   # None: the default list, fitted to --revolutions
         try:

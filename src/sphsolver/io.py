@@ -44,6 +44,8 @@ PARAMETER_UNITS = {
     "fluid_area": "m2", "wall_gap_min": "m", "body_gap_min": "m", "hub_separation": "m",
     "fillet": "m", "twin_radius": "m", "twin_waist_half_height": "m", "twin_width": "m",
     "wall_time_s": "s", "sample_dt": "s", "t_final": "s",
+    "c0_pressure_inertia": "m2 s-2", "c0_pressure_lubrication": "m2 s-2",
+    "c0_pressure_hydrostatic": "m2 s-2",
 }
 _BODY_UNITS = {"_x": "m", "_y": "m", "_omega": "s-1", "_phase_deg": "degree"}
 # run parameters in units of the blade length (the scene's copies are in metres)

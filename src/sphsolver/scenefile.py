@@ -5,7 +5,7 @@ as the paper's (section 7; docs/geometry.md) in units of the
 blade length L::
 
     name: circular
-    physics: {L: 0.00035, nu: 1.0e-6, rho0: 1000.0, mach: 0.1, sc: 1000.0}
+    physics: {L: 0.00035, nu: 1.0e-6, rho0: 1000.0, density_variation: 0.01, sc: 1000.0}
     chamber: {type: circle, centre: [0, 0], radius: 1.2}
     bodies:
       - {name: blade_left,  type: blade, centre: [-0.5, 0], length: 1, width: 0.111, phase_deg: 0}
@@ -15,8 +15,10 @@ blade length L::
 
 Keys (every mapping refuses unknown keys):
 
-* ``physics``: L [m], nu [m^2/s], rho0 [kg/m^3], mach (tip speed / c0),
-  sc (nu / alpha).  All optional (defaults: the paper's values, Mach 0.1).
+* ``physics``: L [m], nu [m^2/s], rho0 [kg/m^3], sc (nu / alpha), and the
+  sound speed as either ``density_variation`` delta (default 0.01: c0 from the
+  pressures the scene makes, :mod:`sphsolver.soundspeed`) or ``mach`` (tip
+  speed / c0, which wins when given).  All optional (defaults: the paper's values).
 * ``chamber``: ``{type: circle, centre, radius}``, ``{type: twin_circles,
   centre, hub_separation, fillet, area}`` (r solved so that the filleted
   area equals ``area``) or ``{type: polygon, centre, vertices}`` (vertices
@@ -54,7 +56,10 @@ from .geometry import (Circle, Polygon, Rectangle, TwinCircles, fill_lattice,
 from .errors import UserError
 from .motion import Fixed, Rotation, Translation
 
-DEFAULT_PHYSICS = {"L": 0.00035, "nu": 1.0e-6, "rho0": 1000.0, "mach": 0.1, "sc": 1000.0}
+# mach None: c0 from the pressures the scene makes, at density variation
+# delta (sphsolver.soundspeed); an explicit mach wins.
+DEFAULT_PHYSICS = {"L": 0.00035, "nu": 1.0e-6, "rho0": 1000.0, "mach": None,
+                   "density_variation": 0.01, "sc": 1000.0}
 DEFAULT_PARTICLES = 6200
 DEFAULT_RE = 3.94
 ROTATIONS = ("co", "counter")
@@ -97,7 +102,9 @@ SCHEMA = {
     **_obj({
         "name": {"type": "string"},
         "description": {"type": "string"},
-        "physics": _obj({"L": _POS, "nu": _POS, "rho0": _POS, "mach": _POS, "sc": _POS}),
+        "physics": _obj({"L": _POS, "nu": _POS, "rho0": _POS, "mach": _POS, "sc": _POS,
+                         "density_variation": {"type": "number", "exclusiveMinimum": 0,
+                                               "exclusiveMaximum": 1}}),
         "chamber": _obj({
             "type": {"enum": list(CHAMBER_TYPES)},
             "centre": _VEC2, "radius": _POS, "hub_separation": _POS,

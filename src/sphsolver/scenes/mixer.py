@@ -14,8 +14,11 @@ Numerics: dx = sqrt(fluid area / particles), corrected for the particle-free
 band dx/2 wide along the walls so that the lattice holds ~particles fluid
 particles (geometry.lattice_spacing; the plain formula gives ~4.5 % fewer);
 h = 2.5 dx
-(sphsolver.scene.H_OVER_DX), c0 = tip speed / mach with tip speed
-omega L / 2 (Mach 0.1 by default).
+(sphsolver.scene.H_OVER_DX); c0 from the pressures the blades make
+(sphsolver.soundspeed: inertia rho U^2 or the viscous pressure in the
+narrowest tip-wall or blade-blade gap, over the density variation
+``density_variation`` = 0.01), or tip speed / mach where a Mach number is
+given; U is the tip speed omega L / 2.
 
 Scene files.  ``build_mixer(scene_file=path)`` builds the scene described by
 a YAML file (format: :mod:`sphsolver.scenefile`; config/scenes/circular.yaml
@@ -33,7 +36,7 @@ Overrides (keyword arguments):
 * geometry (only without a scene file; lengths in units of L):
   D_over_L (2.4), L_over_W (9), hub_separation (1), fillet (0.1, twin only),
   phase_left_deg (0), phase_right_deg (90);
-* physics: L [m], nu [m^2/s], rho0 [kg/m^3], mach;
+* physics: L [m], nu [m^2/s], rho0 [kg/m^3], mach, density_variation;
 * numerics: dx [m] (replaces the choice from ``particles``), h_over_dx (2.5),
   spin_up_rev (0: the blades start at full speed; > 0: Rotation.spin_up
   of that many revolution periods).
@@ -45,7 +48,9 @@ import math
 import numpy as np
 
 from ..geometry import fill_lattice
+from ..motion import Fixed
 from ..scene import H_OVER_DX, Body, Scene, resolution_builder
+from ..soundspeed import SoundSpeed, sound_speed
 from ..scenefile import (DEFAULT_PHYSICS, SceneError, body_motion, body_reach, body_shape,
                          chamber_shape, check_geometry, check_schema, check_types,
                          initial_concentration, omega_factors, read_scene_file, with_defaults)
@@ -55,7 +60,7 @@ ROTATIONS = ("co", "counter")
 
 GEOMETRY_DEFAULTS = {"D_over_L": 2.4, "L_over_W": 9.0, "hub_separation": 1.0,
                      "fillet": 0.1, "phase_left_deg": 0.0, "phase_right_deg": 90.0}
-PHYSICS_KEYS = ("L", "nu", "rho0", "mach")
+PHYSICS_KEYS = ("L", "nu", "rho0", "mach", "density_variation")
 NUMERICS_DEFAULTS = {"dx": None, "h_over_dx": H_OVER_DX, "spin_up_rev": 0.0}
 
 
@@ -81,7 +86,7 @@ def mixer_description(geometry="circular", **geometry_overrides):
               {"name": "blade_right", "type": "blade", "centre": [0.5 * s, 0.0],
                "length": 1.0, "width": W, "phase_deg": g["phase_right_deg"]}]
     return {"name": geometry,
-            "physics": dict(DEFAULT_PHYSICS),
+            "physics": {k: v for k, v in DEFAULT_PHYSICS.items() if v is not None},
             "chamber": chamber,
             "bodies": bodies,
             "concentration": [{"type": "half_plane", "normal": [0.0, 1.0], "offset": 0.0,
@@ -153,16 +158,32 @@ def build_mixer(geometry="circular", rotation="co", re=3.94, sc=None, particles=
     x, y = fill_lattice(chamber.sdf, [s.sdf for s in shapes], dx, chamber.bbox())
     C = initial_concentration(d["concentration"], x, y, L) if "concentration" in d else None
     tip = _tip_speed(d["bodies"], motions, omega, L)
+    c0 = _sound_speed(d, P, report, rotation, motions, tip)
     xmin, xmax, ymin, ymax = chamber.bbox()
     pad = 2.0 * dx + h
     label = d.get("name", geometry) if scene_file is not None else geometry
     scene = Scene(name=f"{label}-{rotation}-re{re:g}", dx=dx, h=h, fluid_x=x, fluid_y=y,
-                  bodies=bodies, rho0=P["rho0"], c0=tip / P["mach"], nu=nu,
+                  bodies=bodies, rho0=P["rho0"], c0=c0.c0, nu=nu,
                   lo=(xmin - pad, ymin - pad), hi=(xmax + pad, ymax + pad),
                   fluid_C=C, alpha=nu / P["sc"], labels={"half": (y > 0.0).astype(np.int64)})
     scene.params = _params(scene, d, chamber, report, motions, label, rotation, re, particles,
                            revolutions, omega, tip, num, scene_file)
+    scene.params.update(c0.attrs())
     return scene
+
+
+def _sound_speed(d, P, report, rotation, motions, tip):
+    """c0 of the scene: tip / mach where mach is given, else the largest pressure
+    the moving bodies make over density_variation (sphsolver.soundspeed) with
+    l the narrowest tip-wall or body-body gap over a revolution and L_b the
+    longest moving body (2 x its reach: the blade length)."""
+    L = P["L"]
+    if P["mach"] is not None:
+        return SoundSpeed(tip / P["mach"], "mach", math.nan, {})
+    moving = [b for b, m in zip(d["bodies"], motions) if not isinstance(m, Fixed)]
+    gap = min(report[f"wall_gap_{rotation}"], report[f"body_gap_{rotation}"])
+    length = max((2.0 * body_reach(b, L) for b in moving), default=0.0)
+    return sound_speed(P["density_variation"], tip, nu=P["nu"], body_length=length, gap=gap)
 
 
 def _tip_speed(bodies, motions, omega, L):
@@ -189,7 +210,7 @@ def _params(scene, d, chamber, report, motions, label, rotation, re, particles, 
          "omega": omega, "nu": P["nu"], "alpha": P["nu"] / P["sc"], "rho0": P["rho0"],
          "L": L, "D": 2.0 * math.sqrt(chamber.area() / math.pi),
          "dx": scene.dx, "h": scene.h, "h_over_dx": num["h_over_dx"],
-         "c0": scene.c0, "mach": P["mach"], "tip_speed": tip,
+         "mach": tip / scene.c0, "tip_speed": tip,
          "n_fluid": scene.n_fluid, "n_boundary": scene.n_boundary,
          "n_upper": int(np.sum(scene.fluid_y > 0)), "n_lower": int(np.sum(scene.fluid_y < 0)),
          "particles_requested": int(particles), "revolutions": float(revolutions),

@@ -6,6 +6,7 @@ index (eq. 43) and diagnostics, stores particle snapshots, writes checkpoints
 every few minutes and resumes from them, and writes the result atomically.
 """
 
+import logging
 import math
 import os
 
@@ -195,7 +196,8 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
              checkpoint_minutes=D["checkpoint_minutes"], resume=False, vtk=None,
              conservative_diffusion=D["conservative_diffusion"], threads=None,
              progress_percent=5.0, spin_up_revolutions=D["spin_up_revolutions"],
-             max_density_error=D["max_density_error"], keep_diverged=False, mach=None):
+             max_density_error=D["max_density_error"], keep_diverged=False, mach=None,
+             density_variation=None):
     """Run one mixer case and write ``output`` (NetCDF).  Returns the Dataset.
 
     With a ``scene`` file, ``geometry`` may be None: the file's ``name`` labels
@@ -217,6 +219,8 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                       revolutions=revolutions, scene_file=scene, speed_ratio=speed_ratio,
                       spin_up_rev=spin_up_revolutions,
                       **({} if mach is None else {"mach": float(mach)}),
+                      **({} if density_variation is None
+                         else {"density_variation": float(density_variation)}),
                       # the scene file holds its own hubs
                       **({} if scene else {"hub_separation": hub_separation}))
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
@@ -224,6 +228,7 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                          conservative_diffusion=conservative_diffusion,
                          max_density_error=max_density_error)
     sim = Simulation(scn, opts)
+    logging.getLogger(__name__).info("%s", _sound_speed_line(scn.params))
     if geometry is None:
         geometry = scn.params["geometry"]   # the scene file's name
     omega = abs(float(scn.params["omega"]))
@@ -242,7 +247,9 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                   spin_up_revolutions=float(spin_up_revolutions),
                   max_density_error=float(max_density_error),
                   scene_file=scene or "", omega=omega, t_revolution=t_rev,
-                  mach=float(scn.params["mach"]))   # the one that ran (--mach or the scene's)
+                  # the c0 that ran: --mach, or the scene's criterion at its delta
+                  mach=float(scn.params["mach"]), c0_criterion=scn.params["c0_criterion"],
+                  density_variation=float(scn.params["density_variation"]))
     params.update({"scene_" + k: v for k, v in scn.params.items()})
     snaps = _Snapshots(len(snap_revs), scn.n_fluid)
     n_samples = int(round(revolutions * samples_per_revolution))
@@ -272,6 +279,15 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
     ds = _dataset(out.series, snaps, params, snap_revs, half, info)
     write(ds, output, out, keep_diverged, checkpoint=ckpt)
     return ds
+
+
+def _sound_speed_line(p):
+    """'c0 = ... (Mach ...), set by ...' for the run's log."""
+    if p["c0_criterion"] == "mach":
+        return f"c0 = {p['c0']:.4g} m/s: Mach {p['mach']:.4g} given"
+    return (f"c0 = {p['c0']:.4g} m/s (Mach {p['mach']:.4g}), set by the {p['c0_criterion']} "
+            f"criterion at density variation {p['density_variation']:g}: p/rho = "
+            f"{p['c0_pressure_' + p['c0_criterion']] / p['tip_speed'] ** 2:.3g} U^2")
 
 
 def _drift(series):
