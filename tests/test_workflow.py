@@ -694,3 +694,36 @@ def test_speed_ratio_study_plans_six_signed_ratios(tmp_path):
         for sr in ("0.5", "1", "2"):
             line = next(c for c in cmds if f"/twin-{rot}-re3.94-sr{sr}.nc" in c)
             assert f"--speed-ratio {sr} " in line and "--hub-separation 1.25 " in line
+
+
+# --------------------------------------------------------------------------- numerics
+def _numerics_row(geometry, rotation, D, **changes):
+    row = dict(geometry=geometry, rotation=rotation, re=3.94, particles=3100, beta_t=0.4,
+               density_variation=0.01, mach=math.nan, shifting=0.05, shifting_form="paper",
+               c0_criterion="lubrication", mach_run=0.04, n_fluid=3100, D=D,
+               max_density_error=0.01, steps=1, wall_time_s=1.0, file="x.nc")
+    row.update(changes)
+    row["case"] = f"{geometry}-{rotation}-re3.94"
+    return row
+
+
+def test_numerics_labels_each_change_and_measures_it_against_the_defaults():
+    """eps (eq. 44) within each set; d eps and d D against the default set's same case."""
+    numerics = load_script("numerics")
+    rows = [_numerics_row("circular", "co", 0.2), _numerics_row("twin", "co", 0.1),
+            _numerics_row("circular", "co", 0.25, beta_t=0.2),
+            _numerics_row("twin", "co", 0.1, beta_t=0.2),
+            _numerics_row("circular", "co", 0.2, density_variation=math.nan, mach=0.1),
+            _numerics_row("twin", "co", 0.104, density_variation=math.nan, mach=0.1)]
+    df = numerics.build(rows, 3100).set_index(["case", "parameter"])
+    assert df.loc[("twin-co-re3.94", "default"), "eps_percent"] == pytest.approx(50.0)
+    bt = df.loc[("twin-co-re3.94", "beta_t")]
+    assert bt["value"] == 0.2 and bt["eps_percent"] == pytest.approx(60.0)
+    assert bt["eps_change_points"] == pytest.approx(10.0) and not bt["converged"]
+    ma = df.loc[("twin-co-re3.94", "mach")]
+    assert ma["D_change_percent"] == pytest.approx(4.0) and not ma["converged"]
+    assert ma["eps_change_points"] == pytest.approx(-2.0)
+    # two parameters changed at once: refused
+    with pytest.raises(SystemExit, match="one parameter at a time"):
+        numerics.build(rows + [_numerics_row("circular", "co", 0.2, beta_t=0.2, particles=1500)],
+                       3100)
