@@ -25,6 +25,11 @@ sweep:
   # sc: [1000]                 # Schmidt number nu / alpha (paper eq. 42)
   # speed_ratio: [1.0]         # |omega2 / omega1| (with rotation: the signed ratio)
   # hub_separation: [1.0]      # hub spacing / blade length L
+  # blade_phases: [hv]         # initial blade angles: hv (0, 90 deg), vh (90, 0), diagonal (45, 135)
+  # outline: [circles]         # twin outline: circles (docs/geometry.md) or cassini (oval)
+  # fillet: [0.1]              # twin waist fillet radius / L
+  # spin_up_revolutions: [0.25]  # ramp of the blade speed (0: impulsive start)
+  # transport: [conservative]  # C transport: conservative, or paper (eq. 8 + Taylor, eq. 34)
 
 # Further axes, declared as in mixer_axes.yaml, e.g.
 #   extra_axes: [{name: mach, option: --mach, type: number, minimum: 0,

@@ -12,7 +12,7 @@ from pathlib import Path
 import yaml
 
 from sphsolver import cli, sweep
-from sphsolver.options import SCHEMES, SolverOptions
+from sphsolver.options import SCHEMES, TRANSPORTS, SolverOptions
 from sphsolver.scene import H_OVER_DX
 from sphsolver.studies import mixer
 from sphsolver.studies.mixer import DEFAULTS
@@ -80,7 +80,13 @@ def test_the_mixer_departs_from_solver_options_only_where_it_says():
     assert (base.shifting_form, base.fickian_a) == (DEFAULTS["shifting_form"], DEFAULTS["fickian_a"])
     # measured reasons next to DEFAULTS in studies/mixer.py
     assert (base.beta_t, DEFAULTS["beta_t"]) == (0.25, 0.4)
-    assert DEFAULTS["conservative_diffusion"] and not base.conservative_diffusion
+    assert TRANSPORTS[DEFAULTS["transport"]] and not base.conservative_diffusion
+
+
+def test_the_default_blade_phases_are_the_geometry_defaults():
+    from sphsolver.scenes.mixer import BLADE_PHASES, GEOMETRY_DEFAULTS
+    g = GEOMETRY_DEFAULTS
+    assert BLADE_PHASES[DEFAULTS["blade_phases"]] == (g["phase_left_deg"], g["phase_right_deg"])
 
 
 def test_scheme_names_come_from_one_registry():

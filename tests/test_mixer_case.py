@@ -19,7 +19,7 @@ COARSE = dict(particles=800, revolutions=0.2, samples_per_revolution=20,
 @pytest.fixture(scope="module")
 def coarse_case(tmp_path_factory):
     out = tmp_path_factory.mktemp("case") / "circular-co.nc"
-    mixer_case.run_case("circular", "co", 7.88, str(out), conservative_diffusion=True, **COARSE)
+    mixer_case.run_case("circular", "co", 7.88, str(out), transport="conservative", **COARSE)
     return xr.open_dataset(out)
 
 

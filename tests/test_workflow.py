@@ -189,7 +189,8 @@ def test_a_new_axis_needs_only_its_declaration(tmp_path):
             assert f" --dummy {d} " in line
     # the table pairs by every paired axis, the new one included
     table = next(l for l in out.splitlines() if "workflow/scripts/table.py" in l)
-    assert "--paired-axes re,particles,scheme,beta_t,shifting,shifting_form,fickian_a,sc,speed_ratio,hub_separation,dummy" in table
+    from sphsolver import sweep
+    assert f"--paired-axes {','.join(sweep.paired_axes(sweep.load_axes()))},dummy" in table
 
     cfg.write_text(DUMMY_AXIS + "sweep:\n  geometry: [circular]\n  rotation: [co]\n"
                    "  re: [3.94]\n  dummy: [0]\n")
@@ -282,7 +283,8 @@ def test_run_case_help_documents_every_option():
     for option in ["--geometry", "--rotation", "--re", "--sc", "--particles", "--revolutions",
                    "--scheme", "--beta-t", "--shifting", "--scene", "--samples-per-revolution",
                    "--snapshots", "--checkpoint-minutes", "--resume", "--vtk",
-                   "--conservative-diffusion", "--threads", "--output", "--debug",
+                   "--transport", "--blade-phases", "--outline", "--fillet",
+                   "--spin-up-revolutions", "--threads", "--output", "--debug",
                    "--keep-diverged"]:
         assert option in text
     for action in rc.build_parser()._actions:

@@ -113,13 +113,6 @@ def build_parser(prog="sphsolver-case"):
                            "config/scenes/) instead of --geometry; its 'name' labels the case")
     num.add_argument("--revolutions", type=float, default=DEFAULTS["revolutions"], metavar="R",
                      help="blade revolutions to simulate, > 0")
-    num.add_argument("--conservative-diffusion", action=argparse.BooleanOptionalAction,
-                     default=DEFAULTS["conservative_diffusion"],
-                     help="concentration: pairwise antisymmetric diffusion, no Taylor "
-                          "correction of C by shifting (conserves total C, keeps C in "
-                          "[0, 1]); --no-conservative-diffusion: eq. 8 and the Taylor "
-                          "correction of eq. 34, as printed (not bounded: C left [0, 1] "
-                          "over 15 revolutions)")
     num.add_argument("--mach", type=float, default=None, metavar="MA",
                      help="Mach number of the fastest blade tip, c0 = tip speed / MA, > 0; "
                           "wins over --density-variation (default: none, c0 from the "

@@ -22,6 +22,12 @@ SCHEMES = {
     "standard": "standard WCSPH (eqs. 14-17)",
 }
 
+# Concentration transport, name -> SolverOptions.conservative_diffusion.
+TRANSPORTS = {
+    "conservative": True,   # pairwise antisymmetric Laplacian [CM1999], no Taylor correction of C
+    "paper": False,         # eq. 8 [FM2011] and the Taylor correction of eq. 34, as printed
+}
+
 
 def shifting_form_of(attrs):
     """The shifting form a result file's attributes record (files from before the

@@ -64,14 +64,19 @@ def _registry(name):
     if name == "shifting_forms":
         from .options import SHIFTING_FORMS
         return tuple(SHIFTING_FORMS)
-    if name in ("geometries", "rotations"):
+    if name in ("geometries", "rotations", "blade_phases", "outlines"):
         from .scenes import mixer
-        return mixer.GEOMETRIES if name == "geometries" else mixer.ROTATIONS
+        return {"geometries": mixer.GEOMETRIES, "rotations": mixer.ROTATIONS,
+                "blade_phases": tuple(mixer.BLADE_PHASES), "outlines": mixer.OUTLINES}[name]
+    if name == "transports":
+        from .options import TRANSPORTS
+        return tuple(TRANSPORTS)
     raise UserError(f"allowed.registry: {name!r} is not a registry; allowed: "
-                    "schemes, shifting_forms, geometries, rotations")
+                    f"{', '.join(REGISTRIES)}")
 
 
-REGISTRIES = ("schemes", "shifting_forms", "geometries", "rotations")
+REGISTRIES = ("schemes", "shifting_forms", "geometries", "rotations", "blade_phases",
+              "outlines", "transports")
 _VALUE = {"string": r"[a-z][a-z0-9_]*", "integer": r"\d+", "number": r"\d+(?:\.\d+)?(?:e-?\d+)?"}
 
 

@@ -47,7 +47,7 @@ import math
 
 import numpy as np
 
-from ..geometry import fill_lattice
+from ..geometry import TwinCircles, fill_lattice, polygon_area
 from ..motion import Fixed
 from ..scene import H_OVER_DX, Body, Scene, resolution_builder
 from ..soundspeed import SoundSpeed, sound_speed
@@ -59,7 +59,15 @@ GEOMETRIES = ("circular", "twin")
 ROTATIONS = ("co", "counter")
 
 GEOMETRY_DEFAULTS = {"D_over_L": 2.4, "L_over_W": 9.0, "hub_separation": 1.0,
-                     "fillet": 0.1, "phase_left_deg": 0.0, "phase_right_deg": 90.0}
+                     "fillet": 0.1, "outline": "circles",
+                     "phase_left_deg": 0.0, "phase_right_deg": 90.0}
+# Initial blade angles (left, right) [degrees] by name: the paper's left
+# horizontal and right vertical, the two swapped, and both diagonal.
+BLADE_PHASES = {"hv": (0.0, 90.0), "vh": (90.0, 0.0), "diagonal": (45.0, 135.0)}
+# Twin outlines of equal area: the union of two circles with filleted waist
+# cusps (docs/geometry.md), or a Cassini oval with the same waist / width ratio.
+OUTLINES = ("circles", "cassini")
+CASSINI_SIDES = 256
 PHYSICS_KEYS = ("L", "nu", "rho0", "mach", "density_variation")
 NUMERICS_DEFAULTS = {"dx": None, "h_over_dx": H_OVER_DX, "spin_up_rev": 0.0}
 
@@ -75,11 +83,21 @@ def mixer_description(geometry="circular", **geometry_overrides):
                         f"{', '.join(GEOMETRY_DEFAULTS)}")
     g = {**GEOMETRY_DEFAULTS, **geometry_overrides}
     R, s = 0.5 * g["D_over_L"], g["hub_separation"]
+    if g["outline"] not in OUTLINES:
+        raise SceneError(f"outline: {g['outline']!r} is not allowed; allowed values: "
+                         f"{', '.join(OUTLINES)}")
     if geometry == "circular":
+        if g["outline"] != "circles":
+            raise SceneError(f"outline: {g['outline']!r} applies to the twin chamber only; "
+                             f"allowed with geometry circular: circles")
         chamber = {"type": "circle", "centre": [0.0, 0.0], "radius": R}
     else:
         chamber = {"type": "twin_circles", "centre": [0.0, 0.0], "hub_separation": s,
                    "fillet": g["fillet"], "area": math.pi * R * R}
+        if g["outline"] == "cassini":
+            twin = TwinCircles.equal_area(math.pi * R * R, s, g["fillet"])
+            chamber = {"type": "polygon", "centre": [0.0, 0.0], "vertices": cassini_oval(
+                math.pi * R * R, 2.0 * twin.waist_half_height / twin.width).tolist()}
     W = 1.0 / g["L_over_W"]
     bodies = [{"name": "blade_left", "type": "blade", "centre": [-0.5 * s, 0.0],
                "length": 1.0, "width": W, "phase_deg": g["phase_left_deg"]},
@@ -91,6 +109,24 @@ def mixer_description(geometry="circular", **geometry_overrides):
             "bodies": bodies,
             "concentration": [{"type": "half_plane", "normal": [0.0, 1.0], "offset": 0.0,
                                "value": 1.0}]}
+
+
+def cassini_oval(area, waist_ratio, sides=CASSINI_SIDES):
+    """Vertices (sides, 2) of the Cassini oval of the given area and waist/width ratio.
+
+    (x^2 + y^2)^2 - 2 a^2 (x^2 - y^2) = b^4 - a^4 with foci (+-a, 0) and b/a = k:
+    in polar form r^2 = a^2 (cos 2t + sqrt(k^4 - sin^2 2t)), half-width
+    a sqrt(1 + k^2) on the x axis and waist half-height a sqrt(k^2 - 1) on the
+    y axis; their ratio fixes k^2 = (1 + q^2) / (1 - q^2), and a is scaled to the
+    area.  Indented (non-convex) top and bottom for k < sqrt(2), i.e. q < 1/sqrt(3).
+    """
+    if not 0.0 < waist_ratio < 1.0:
+        raise SceneError(f"cassini outline: waist / width ratio {waist_ratio:g} must be in (0, 1)")
+    k2 = (1.0 + waist_ratio ** 2) / (1.0 - waist_ratio ** 2)
+    t = 2.0 * math.pi * np.arange(sides) / sides
+    r = np.sqrt(np.cos(2 * t) + np.sqrt(k2 * k2 - np.sin(2 * t) ** 2))   # a = 1
+    unit = np.column_stack([r * np.cos(t), r * np.sin(t)])
+    return unit * math.sqrt(area / polygon_area(unit))
 
 
 def _split_overrides(overrides, scene_file):

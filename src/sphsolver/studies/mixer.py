@@ -15,6 +15,7 @@ import xarray as xr
 
 from .. import io
 from ..analytical import mixing_index
+from ..scenes.mixer import GEOMETRY_DEFAULTS
 from .driver import Run, write
 
 
@@ -41,7 +42,10 @@ DEFAULTS = dict(
     shifting=0.05,                # eps of eq. 29
     shifting_form="paper",        # the paper's eqs. 29-34
     fickian_a=2.0,                # A of the fickian form (SolverOptions)
-    conservative_diffusion=True,  # eq. 8 with the Taylor correction drove C out of [0, 1]
+    transport="conservative",     # eq. 8 with the Taylor correction drove C out of [0, 1]
+    # the geometry of docs/geometry.md: left blade horizontal, right vertical;
+    # the twin chamber's outline and its waist fillets / L
+    blade_phases="hv", outline=GEOMETRY_DEFAULTS["outline"], fillet=GEOMETRY_DEFAULTS["fillet"],
     max_density_error=MAX_DENSITY_ERROR,
     spin_up_revolutions=SPIN_UP_REVOLUTIONS,
     samples_per_revolution=20,
@@ -194,7 +198,8 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
              fickian_a=D["fickian_a"], scene=None,
              samples_per_revolution=D["samples_per_revolution"], snapshots=D["snapshots"],
              checkpoint_minutes=D["checkpoint_minutes"], resume=False, vtk=None,
-             conservative_diffusion=D["conservative_diffusion"], threads=None,
+             transport=D["transport"], blade_phases=D["blade_phases"], outline=D["outline"],
+             fillet=D["fillet"], threads=None,
              progress_percent=5.0, spin_up_revolutions=D["spin_up_revolutions"],
              max_density_error=D["max_density_error"], keep_diverged=False, mach=None,
              density_variation=None):
@@ -210,7 +215,8 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
     writes a checkpoint and raises :class:`RunInterrupted`; a resume whose
     checkpoint was made with other parameters raises :class:`ResumeMismatch`.
     """
-    from ..scenes.mixer import build_mixer
+    from ..options import TRANSPORTS
+    from ..scenes.mixer import BLADE_PHASES, build_mixer
     from ..simulation import Simulation, SolverOptions
     if threads:
         import numba
@@ -221,11 +227,14 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                       **({} if mach is None else {"mach": float(mach)}),
                       **({} if density_variation is None
                          else {"density_variation": float(density_variation)}),
-                      # the scene file holds its own hubs
-                      **({} if scene else {"hub_separation": hub_separation}))
+                      # the scene file holds its own hubs, blades and outline
+                      **({} if scene else dict(
+                          hub_separation=hub_separation, outline=outline, fillet=fillet,
+                          phase_left_deg=BLADE_PHASES[blade_phases][0],
+                          phase_right_deg=BLADE_PHASES[blade_phases][1])))
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
                          shifting_form=shifting_form, fickian_a=fickian_a,
-                         conservative_diffusion=conservative_diffusion,
+                         conservative_diffusion=TRANSPORTS[transport],
                          max_density_error=max_density_error)
     sim = Simulation(scn, opts)
     logging.getLogger(__name__).info("%s", _sound_speed_line(scn.params))
@@ -242,7 +251,8 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                   particles=int(particles), revolutions=float(revolutions), scheme=scheme,
                   beta_t=float(beta_t), shifting=float(shifting),
                   shifting_form=shifting_form, fickian_a=float(fickian_a),
-                  conservative_diffusion=bool(conservative_diffusion),
+                  transport=transport, conservative_diffusion=TRANSPORTS[transport],
+                  blade_phases=blade_phases, outline=outline, fillet=float(fillet),
                   samples_per_revolution=int(samples_per_revolution),
                   spin_up_revolutions=float(spin_up_revolutions),
                   max_density_error=float(max_density_error),

@@ -123,3 +123,43 @@ axes:
     in_name: swept
     role: paired
     help: "distance between the blade hubs in units of the blade length L (docs/geometry.md: 1); ignored with --scene"
+  - name: blade_phases
+    option: --blade-phases
+    type: string
+    allowed: {registry: blade_phases}
+    code: ""
+    in_name: swept
+    role: paired
+    help: "initial blade angles (left, right): hv (0, 90 degrees: the paper's left horizontal, right vertical), vh (swapped) or diagonal (45, 135); ignored with --scene"
+  - name: outline
+    option: --outline
+    type: string
+    allowed: {registry: outlines}
+    code: ""
+    in_name: swept
+    role: paired
+    help: "twin chamber outline at the circle's area: circles (two circles, filleted waist; docs/geometry.md) or cassini (a Cassini oval with the same waist / width ratio); the circular chamber takes circles only; ignored with --scene"
+  - name: fillet
+    option: --fillet
+    type: number
+    minimum: 0
+    code: fi
+    in_name: swept
+    role: paired
+    help: "radius of the twin chamber's waist fillets in units of L (docs/geometry.md: 0.1); no effect on the circular chamber; ignored with --scene"
+  - name: spin_up_revolutions
+    option: --spin-up-revolutions
+    type: number
+    minimum: 0
+    code: su
+    in_name: swept
+    role: paired
+    help: "revolutions over which the blades reach full speed (smooth ramp; 0: impulsive start)"
+  - name: transport
+    option: --transport
+    type: string
+    allowed: {registry: transports}
+    code: ""
+    in_name: swept
+    role: paired
+    help: "concentration transport: conservative (pairwise antisymmetric Laplacian, no Taylor correction of C by shifting: total C conserved, C stays in [0, 1]) or paper (eq. 8 and the Taylor correction of eq. 34, as printed: not bounded, C left [0, 1] over 15 revolutions)"
