@@ -65,6 +65,7 @@ def run_one(p, steps, revolutions):
     d = sim.diagnostics()
     steps_per_rev = t_rev / sim.stable_dt() if outcome == "stable" else float("nan")
     return {**p, "outcome": outcome, "diagnosis": diagnosis, "steps": sim.nstep,
+            "mach": scene.params["mach"], "c0_criterion": scene.params["c0_criterion"],
             "revolutions_reached": sim.t / t_rev,
             "steps_per_revolution": steps_per_rev,
             "max_density_error": d["max_density_error"],
@@ -98,10 +99,16 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=600, help="step budget per run")
     ap.add_argument("--revolutions", type=float, default=2.0, help="revolution budget per run")
     ap.add_argument("--out", default="results/stability", help="output folder")
+    ap.add_argument("--re", type=float, nargs="+", default=None,
+                    help="run only the matrix's runs at these Re (default: all)")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
+    runs = [p for p in matrix() if a.re is None or any(abs(p["re"] - r) < 1e-12 for r in a.re)]
+    if not runs:
+        raise SystemExit(f"stability.py: --re {a.re}: no run of the matrix has that Re; "
+                         f"allowed: {', '.join(f'{r:g}' for r in RE)}")
     rows = []
-    for k, p in enumerate(matrix()):
+    for k, p in enumerate(runs):
         rows.append(run_one(p, a.steps, a.revolutions))
         r = rows[-1]
         print(f"[{k + 1}] {p['scheme']:9s} Re={p['re']:<6g} Sc={p['sc']:<6g} beta={p['beta_t']:<4g} "
@@ -110,7 +117,7 @@ def main(argv=None):
               flush=True)
     df = pd.DataFrame(rows)
     df.to_csv(os.path.join(a.out, "stability.csv"), index=False)
-    cols = ["scheme", "re", "sc", "beta_t", "shifting", "particles", "outcome", "steps",
+    cols = ["scheme", "re", "sc", "beta_t", "shifting", "particles", "mach", "outcome", "steps",
             "revolutions_reached", "steps_per_revolution", "max_density_error", "diagnosis"]
     with open(os.path.join(a.out, "stability.md"), "w") as f:
         f.write(df[cols].to_markdown(index=False, floatfmt=".4g"))
