@@ -284,7 +284,7 @@ def test_run_case_help_documents_every_option():
                    "--scheme", "--beta-t", "--shifting", "--scene", "--samples-per-revolution",
                    "--snapshots", "--checkpoint-minutes", "--resume", "--vtk",
                    "--transport", "--blade-phases", "--outline", "--fillet",
-                   "--spin-up-revolutions", "--threads", "--output", "--debug",
+                   "--spin-up-revolutions", "--viscous", "--threads", "--output", "--debug",
                    "--keep-diverged"]:
         assert option in text
     for action in rc.build_parser()._actions:

@@ -26,6 +26,7 @@ sees it either (visibility is symmetric), so its values are never used.
 """
 
 import numba as nb
+import numpy as np
 
 EXTRAPOLATION_CAP = 1.5
 
@@ -72,6 +73,38 @@ def boundary_velocity(nf, start, nbr, rx, ry, w, bnx, bny, bdepth, ub, vb, omb, 
             ratio = EXTRAPOLATION_CAP
         u[i] = ub[b] - ratio * (ut - ur)
         v[i] = vb[b] - ratio * (vt - vr)
+
+
+@nb.njit(cache=True, parallel=True)
+def velocity_coupling(nf, start, nbr, rx, ry, w, bnx, bny, bdepth):
+    """g_b = ratio_b / sum_f W_bf of :func:`boundary_velocity`, per boundary particle.
+
+    boundary_velocity is affine in the fluid velocities: u_b = c_b - g_b sum_f W_bf u_f,
+    with c_b its value for fluid at rest; the implicit viscous step
+    (sphsolver.viscous) uses g_b to put the no-slip walls into its matrix.
+    """
+    nb_ = bnx.size
+    g = np.zeros(nb_)
+    for b in nb.prange(nb_):
+        i = nf + b
+        s = 0.0
+        sh = 0.0
+        for k in range(start[i], start[i + 1]):
+            wk = w[k]
+            s += wk
+            sh += (-(rx[k] * bnx[b] + ry[k] * bny[b]) - bdepth[b]) * wk
+        if s <= 0.0:
+            continue
+        ybar = sh / s
+        d = bdepth[b]
+        if d <= 0.0:
+            ratio = 0.0
+        elif ybar > d / EXTRAPOLATION_CAP:
+            ratio = d / ybar
+        else:
+            ratio = EXTRAPOLATION_CAP
+        g[b] = ratio / s
+    return g
 
 
 @nb.njit(cache=True, parallel=True)

@@ -432,3 +432,34 @@ def identity_B(nf):
     B[:, 0] = 1.0
     B[:, 3] = 1.0
     return B
+
+
+@nb.njit(cache=True, parallel=True)
+def laplacian_coefficients(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E):
+    """Pair coefficients a_k of the Fatehi-Manzari Laplacian (eq. 8) as a linear operator.
+
+    [SSF2014, eq. 8], [FM2011]
+
+    lap f_i = sum_k a_k (f_j - f_i) over the pairs k = (i, j) of fluid row i,
+        a_k = -2 [ c_ij / |r_ij| + (B_i^T E_i) . V_j dW_ij ],
+    the same sums as :func:`gradient_laplacian` (which applies them to one
+    field), so that an implicit step (sphsolver.viscous) can assemble the
+    matrix.  Returns a (start[nf],) array aligned with the fluid rows' pairs.
+    """
+    a = np.zeros(start[nf])
+    for i in nb.prange(nf):
+        h11 = Bh[i, 0]; h12 = Bh[i, 1]; h22 = Bh[i, 2]
+        e1 = E[i, 0]; e2 = E[i, 1]
+        q1 = e1 * B[i, 0] + e2 * B[i, 2]
+        q2 = e1 * B[i, 1] + e2 * B[i, 3]
+        for k in range(start[i], start[i + 1]):
+            rr = r[k]
+            inv = 1.0 / rr if rr > 0.0 else 0.0
+            vj = V[nbr[k]]
+            ex = rx[k] * inv
+            ey = ry[k] * inv
+            wx = vj * gx[k]
+            wy = vj * gy[k]
+            cinv = (h11 * ex * wx + h12 * (ex * wy + ey * wx) + h22 * ey * wy) * inv
+            a[k] = -2.0 * (cinv + q1 * wx + q2 * wy)
+    return a

@@ -22,6 +22,13 @@ SCHEMES = {
     "standard": "standard WCSPH (eqs. 14-17)",
 }
 
+# The viscous part of the predictor (eqs. 20-21), name -> what it is.
+VISCOUS = {
+    "explicit": "V* = V^n + dt (g + nu L V^n); dt <= beta_t dx^2 / nu (eq. 28)",
+    "implicit": "(I - dt nu L) V* = V^n + dt g, backward Euler (sphsolver.viscous); no viscous limit",
+    "auto": "implicit in the steps where dx^2 / nu would be the smallest limit of eq. 28",
+}
+
 # Concentration transport, name -> SolverOptions.conservative_diffusion.
 TRANSPORTS = {
     "conservative": True,   # pairwise antisymmetric Laplacian [CM1999], no Taylor correction of C
@@ -51,6 +58,9 @@ class SolverOptions:
     skin: float = 0.2                  # Verlet skin / h: search only every few steps
     convective_divergence: bool = True  # recoupled: add d_i u_j d_j u_i to eq. 24
     volume_constraint: bool = True     # hold sum m/rho at its initial value (closed domains)
+    viscous: str = "explicit"          # a key of VISCOUS
+    viscous_rtol: float = 1e-10        # implicit: GMRES relative residual
+    viscous_theta: float = 1.0         # implicit: 1 backward Euler, 0.5 Crank-Nicolson
 
     def validate(self):
         if self.scheme not in SCHEMES:
@@ -65,6 +75,14 @@ class SolverOptions:
                              f"{', '.join(SHIFTING_FORMS)}")
         if not self.fickian_a > 0.0:
             raise ValueError(f"fickian_a: must be > 0, got {self.fickian_a}")
+        if self.viscous not in VISCOUS:
+            raise ValueError(f"viscous: unknown value {self.viscous!r}; allowed: "
+                             f"{', '.join(VISCOUS)}")
+        if not 0.5 <= self.viscous_theta <= 1.0:
+            raise ValueError(f"viscous_theta: must be in [0.5, 1] (0.5 Crank-Nicolson, "
+                             f"1 backward Euler), got {self.viscous_theta}")
+        if not 0.0 < self.viscous_rtol < 1.0:
+            raise ValueError(f"viscous_rtol: must be in (0, 1), got {self.viscous_rtol}")
         if not self.max_density_error > 0.0:
             raise ValueError(f"max_density_error: must be > 0, got {self.max_density_error}")
         return self

@@ -55,6 +55,7 @@ import numpy as np
 from . import boundaries as bc
 from . import operators as op
 from . import options
+from . import viscous
 
 
 def _grad_lap(ctx, s, fields, conservative):
@@ -93,7 +94,12 @@ def _divergence(ctx, u, v):
 
 
 def _viscous_update(ctx, s, dt, lap_u, lap_v):
-    """V* = V^n + dt (g + nu lap V^n) [SSF2014, eq. 20], Laplacian [FM2011]."""
+    """V* = V^n + dt (g + nu lap V^n) [SSF2014, eq. 20], Laplacian [FM2011];
+    or, with ctx.implicit_viscous, (I - dt nu L) V* = V^n + dt g (sphsolver.viscous)."""
+    if ctx.implicit_viscous:
+        us, vs, _ = viscous.implicit_update(ctx, s, dt, ctx.viscous_rtol, ctx.viscous_theta,
+                                            (lap_u, lap_v))
+        return us, vs
     nf = ctx.nf
     us = s.u[:nf] + dt * (ctx.g[0] + ctx.nu * lap_u)
     vs = s.v[:nf] + dt * (ctx.g[1] + ctx.nu * lap_v)

@@ -19,6 +19,7 @@ from .boundaries import boundary_scalar
 from .motion import Fixed
 from .options import SolverOptions  # noqa: F401  (re-exported: sphsolver.simulation.SolverOptions)
 from .kernel import wendland_w
+from .viscous import ViscousSolveFailed
 from .shifting import ANTI_CLUMPING, apply_shift, concentration_gradient, shift_vector
 
 
@@ -73,6 +74,9 @@ class _Context:
     p0: float                # background pressure
     # solver options the schemes read
     convective: bool         # recoupled: add d_i u_j d_j u_i to eq. 24 (convective_divergence)
+    implicit_viscous: bool = False  # backward Euler viscous predictor (sphsolver.viscous)
+    viscous_rtol: float = 1e-10     # its GMRES tolerance
+    viscous_theta: float = 1.0      # 1: backward Euler, 0.5: Crank-Nicolson
 
 
 @nb.njit(cache=True)
@@ -238,14 +242,27 @@ class Simulation:
         if self.nb:
             vmax = max(vmax, self._body_speed())
         lim = [d / (sc.c0 + vmax)]
-        if sc.nu > 0:
-            lim.append(d * d / sc.nu)
         gmag = float(np.hypot(*self.g))
         if gmag > 0:
             lim.append(math.sqrt(d / gmag))
         if sc.has_concentration and sc.alpha > 0:
             lim.append(d * d / sc.alpha)
+        viscous = d * d / sc.nu if sc.nu > 0 else math.inf
+        # the implicit viscous step has no viscous limit; auto takes it where
+        # that limit would be the smallest
+        self._implicit = self.opt.viscous == "implicit" or (
+            self.opt.viscous == "auto" and viscous < min(lim))
+        if not self._implicit:
+            lim.append(viscous)
         return self.opt.beta_t * min(lim)
+
+    def _implicit_now(self):
+        """Whether this step's viscous part is implicit (``auto``: as stable_dt decided)."""
+        if self.opt.viscous != "auto":
+            return self.opt.viscous == "implicit"
+        if not hasattr(self, "_implicit"):
+            self.stable_dt()
+        return self._implicit
 
     def _body_speed(self):
         if not hasattr(self, "_bspeed"):
@@ -277,7 +294,10 @@ class Simulation:
         return _Context(nf=nf, nl=nl, V=V, B=B, Bh=Bh, E=E, R=R,
                         bu=bu, bv=bv, bomega=bom, bgax=gax, bgay=gay, bnx=bnx, bny=bny,
                         bdepth=self.bdepth, g=self.g, nu=sc.nu, c0=sc.c0, rho0=sc.rho0,
-                        p0=sc.p0, convective=self.opt.convective_divergence)
+                        p0=sc.p0, convective=self.opt.convective_divergence,
+                        implicit_viscous=self._implicit_now(),
+                        viscous_rtol=self.opt.viscous_rtol,
+                        viscous_theta=self.opt.viscous_theta)
 
     def _concentration_boundary(self, ctx):
         """Wall and ghost C from the fluid: insulated walls, dC/dn = 0 (eq. 35)."""
@@ -298,8 +318,13 @@ class Simulation:
         fused = has_C and not self.opt.conservative_diffusion
         if fused:
             self._concentration_boundary(ctx)
-        u, v, rho, p, gu, gv, gp, gx_, lx_, lc_ = self.step_fn(
-            ctx, s, dt, (s.C,) if fused else (), (s.C,) if has_C and not fused else ())
+        try:
+            u, v, rho, p, gu, gv, gp, gx_, lx_, lc_ = self.step_fn(
+                ctx, s, dt, (s.C,) if fused else (), (s.C,) if has_C and not fused else ())
+        except ViscousSolveFailed as err:   # the watchdog's form: when, where, what
+            i = err.row
+            raise SimulationDiverged(self.nstep, self.t, int(self.ids[i]),
+                                     (float(s.x[i]), float(s.y[i])), str(err)) from None
         s.u[:nf], s.v[:nf], s.rho[:nf], s.p[:nf] = u, v, rho, p
         self._grad_v = (gu, gv)   # kept for diagnostics (viscous_dissipation)
         if has_C:

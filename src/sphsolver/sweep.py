@@ -71,12 +71,15 @@ def _registry(name):
     if name == "transports":
         from .options import TRANSPORTS
         return tuple(TRANSPORTS)
+    if name == "viscous":
+        from .options import VISCOUS
+        return tuple(VISCOUS)
     raise UserError(f"allowed.registry: {name!r} is not a registry; allowed: "
                     f"{', '.join(REGISTRIES)}")
 
 
 REGISTRIES = ("schemes", "shifting_forms", "geometries", "rotations", "blade_phases",
-              "outlines", "transports")
+              "outlines", "transports", "viscous")
 _VALUE = {"string": r"[a-z][a-z0-9_]*", "integer": r"\d+", "number": r"\d+(?:\.\d+)?(?:e-?\d+)?"}
 
 

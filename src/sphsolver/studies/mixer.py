@@ -42,6 +42,7 @@ DEFAULTS = dict(
     shifting=0.05,                # eps of eq. 29
     shifting_form="paper",        # the paper's eqs. 29-34
     fickian_a=2.0,                # A of the fickian form (SolverOptions)
+    viscous="explicit",           # SolverOptions' (the acoustic limit binds at Re >= 1)
     transport="conservative",     # eq. 8 with the Taylor correction drove C out of [0, 1]
     # the geometry of docs/geometry.md: left blade horizontal, right vertical;
     # the twin chamber's outline and its waist fillets / L
@@ -199,7 +200,7 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
              samples_per_revolution=D["samples_per_revolution"], snapshots=D["snapshots"],
              checkpoint_minutes=D["checkpoint_minutes"], resume=False, vtk=None,
              transport=D["transport"], blade_phases=D["blade_phases"], outline=D["outline"],
-             fillet=D["fillet"], threads=None,
+             fillet=D["fillet"], viscous=D["viscous"], threads=None,
              progress_percent=5.0, spin_up_revolutions=D["spin_up_revolutions"],
              max_density_error=D["max_density_error"], keep_diverged=False, mach=None,
              density_variation=None):
@@ -234,7 +235,7 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                           phase_right_deg=BLADE_PHASES[blade_phases][1])))
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
                          shifting_form=shifting_form, fickian_a=fickian_a,
-                         conservative_diffusion=TRANSPORTS[transport],
+                         conservative_diffusion=TRANSPORTS[transport], viscous=viscous,
                          max_density_error=max_density_error)
     sim = Simulation(scn, opts)
     logging.getLogger(__name__).info("%s", _sound_speed_line(scn.params))
@@ -253,6 +254,7 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                   shifting_form=shifting_form, fickian_a=float(fickian_a),
                   transport=transport, conservative_diffusion=TRANSPORTS[transport],
                   blade_phases=blade_phases, outline=outline, fillet=float(fillet),
+                  viscous=viscous,
                   samples_per_revolution=int(samples_per_revolution),
                   spin_up_revolutions=float(spin_up_revolutions),
                   max_density_error=float(max_density_error),

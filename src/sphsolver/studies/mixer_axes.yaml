@@ -163,3 +163,11 @@ axes:
     in_name: swept
     role: paired
     help: "concentration transport: conservative (pairwise antisymmetric Laplacian, no Taylor correction of C by shifting: total C conserved, C stays in [0, 1]) or paper (eq. 8 and the Taylor correction of eq. 34, as printed: not bounded, C left [0, 1] over 15 revolutions)"
+  - name: viscous
+    option: --viscous
+    type: string
+    allowed: {registry: viscous}
+    code: ""
+    in_name: swept
+    role: paired
+    help: "viscous part of the predictor: explicit (dt <= beta_t dx^2 / nu), implicit (backward Euler, sphsolver.viscous: no viscous limit) or auto (implicit in the steps where the viscous limit would bind)"

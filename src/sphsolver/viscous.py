@@ -1,0 +1,116 @@
+"""Implicit viscous step: backward Euler on the corrected Laplacian (eq. 8).
+
+The explicit predictor V* = V^n + dt (g + nu L V^n) (eqs. 20-21) is stable only
+for dt <= beta_t dx^2 / nu (eq. 28), which at low Re costs far more steps than
+the acoustic limit.  Backward Euler,
+
+    (I - dt nu L) V* = V^n + dt g,
+
+is unconditionally stable.  L is the Fatehi-Manzari Laplacian (eq. 8) [FM2011]
+of the step's pair list, assembled as a sparse matrix
+(operators.laplacian_coefficients: the same sums the explicit pass applies).
+The no-slip walls enter the matrix, not as lagged values: the wall and ghost
+velocities of eq. 36 are affine in the fluid's, u_b = c_b - g_b sum_f W_bf u_f
+(boundaries.velocity_coupling), so L_fluid,boundary u_b = L_fb c + L_fb G u_f.
+L is not symmetric: the system is solved by GMRES with a Jacobi
+preconditioner, warm-started from V^n, to a relative residual ``rtol``.  A
+solve that does not converge raises :class:`ViscousSolveFailed` (the
+simulation's watchdog turns it into SimulationDiverged).
+"""
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from . import boundaries as bc
+from . import operators as op
+
+MAX_ITERATIONS = 200
+
+
+class ViscousSolveFailed(RuntimeError):
+    """GMRES stopped above its tolerance: which component, iterations, residual, worst row."""
+
+    def __init__(self, component, iterations, residual, row):
+        self.component, self.iterations = component, iterations
+        self.residual, self.row = residual, row
+        super().__init__(f"implicit viscous solve for {component} did not converge: relative "
+                         f"residual {residual:.3g} after {iterations} iterations")
+
+
+def viscous_operator(ctx):
+    """(L_eff, L_fb, G): L u over the fluid = L_eff u_f + L_fb c for walls u_b = c + G u_f.
+
+    L_eff = L_ff + L_fb G (nf x nf, CSR), L_fb (nf x nb) the fluid rows'
+    coefficients on boundary particles.
+    """
+    nl, nf = ctx.nl, ctx.nf
+    nbnd = ctx.bnx.size
+    start = nl.start
+    m = int(start[nf])
+    a = op.laplacian_coefficients(nf, start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V,
+                                  ctx.B, ctx.Bh, ctx.E)
+    rows = np.repeat(np.arange(nf), np.diff(start[:nf + 1]))
+    cols = nl.j[:m].astype(np.int64)
+    fluid = cols < nf
+    diag = -np.bincount(rows, weights=a, minlength=nf)
+    Lff = sp.csr_matrix((a[fluid], (rows[fluid], cols[fluid])), shape=(nf, nf)) + sp.diags(diag)
+    if nbnd == 0:
+        return Lff.tocsr(), None, None
+    Lfb = sp.csr_matrix((a[~fluid], (rows[~fluid], cols[~fluid] - nf)), shape=(nf, nbnd))
+    g = bc.velocity_coupling(nf, start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth)
+    bstart = start[nf:] - start[nf]
+    counts = np.diff(bstart)
+    G = sp.csr_matrix((-np.repeat(g, counts) * nl.w[m:int(start[-1])],
+                       nl.j[m:int(start[-1])].astype(np.int64), bstart), shape=(nbnd, nf))
+    return (Lff + Lfb @ G).tocsr(), Lfb, G
+
+
+def wall_velocity_offsets(ctx, n):
+    """c of u_b = c + G u_f: the wall and ghost velocities (eq. 36) for fluid at rest."""
+    nl = ctx.nl
+    u0 = np.zeros(n)
+    v0 = np.zeros(n)
+    bc.boundary_velocity(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
+                         ctx.bdepth, ctx.bu, ctx.bv, ctx.bomega, u0, v0)
+    return u0[ctx.nf:], v0[ctx.nf:]
+
+
+def implicit_update(ctx, s, dt, rtol, theta=1.0, lap=None):
+    """V* from (I - theta dt nu L) V* = V^n + dt g + (1 - theta) dt nu L V^n.
+
+    theta = 1: backward Euler (module docstring); 0.5: Crank-Nicolson, which
+    needs lap = (L u^n, L v^n), the explicit pass's Laplacians.  Returns
+    (us, vs, stats), stats the GMRES iterations of the u and v solves.
+    """
+    nf = ctx.nf
+    L, Lfb, _ = viscous_operator(ctx)
+    A = (sp.identity(nf, format="csr") - (theta * dt * ctx.nu) * L).tocsr()
+    d = A.diagonal()
+    M = sp.diags(1.0 / np.where(d != 0.0, d, 1.0))
+    out, iters = [], []
+    walls = wall_velocity_offsets(ctx, s.u.size) if Lfb is not None else (None, None)
+    lap = lap if theta < 1.0 else (None, None)
+    for name, vel, gk, c, ln in (("u", s.u, ctx.g[0], walls[0], lap[0]),
+                                 ("v", s.v, ctx.g[1], walls[1], lap[1])):
+        b = vel[:nf] + dt * gk
+        if c is not None:
+            b = b + (theta * dt * ctx.nu) * (Lfb @ c)
+        if ln is not None:
+            b = b + ((1.0 - theta) * dt * ctx.nu) * ln
+        count = [0]
+
+        def tick(_, count=count):
+            count[0] += 1
+
+        bnorm = float(np.linalg.norm(b))
+        x, info = spla.gmres(A, b, x0=vel[:nf].copy(), rtol=rtol, atol=0.0, M=M,
+                             restart=50, maxiter=MAX_ITERATIONS, callback=tick,
+                             callback_type="pr_norm")
+        res = A @ x - b
+        rel = float(np.linalg.norm(res)) / bnorm if bnorm > 0 else float(np.linalg.norm(res))
+        if info != 0 or not np.all(np.isfinite(x)):
+            raise ViscousSolveFailed(name, count[0], rel, int(np.argmax(np.abs(res))))
+        out.append(x)
+        iters.append(count[0])
+    return out[0], out[1], {"iterations_u": iters[0], "iterations_v": iters[1]}
