@@ -98,7 +98,8 @@ def _viscous_update(ctx, s, dt, lap_u, lap_v):
     or, with ctx.implicit_viscous, (I - dt nu L) V* = V^n + dt g (sphsolver.viscous)."""
     if ctx.implicit_viscous:
         us, vs, _ = viscous.implicit_update(ctx, s, dt, ctx.viscous_rtol, ctx.viscous_theta,
-                                            (lap_u, lap_v))
+                                            (lap_u, lap_v), ctx.viscous_preconditioner,
+                                            ctx.viscous_refresh)
         return us, vs
     nf = ctx.nf
     us = s.u[:nf] + dt * (ctx.g[0] + ctx.nu * lap_u)

@@ -19,7 +19,7 @@ from .boundaries import boundary_scalar
 from .motion import Fixed
 from .options import SolverOptions  # noqa: F401  (re-exported: sphsolver.simulation.SolverOptions)
 from .kernel import wendland_w
-from .viscous import ViscousSolveFailed
+from .viscous import Preconditioner, ViscousSolveFailed
 from .shifting import ANTI_CLUMPING, apply_shift, concentration_gradient, shift_vector
 
 
@@ -77,6 +77,8 @@ class _Context:
     implicit_viscous: bool = False  # backward Euler viscous predictor (sphsolver.viscous)
     viscous_rtol: float = 1e-10     # its GMRES tolerance
     viscous_theta: float = 1.0      # 1: backward Euler, 0.5: Crank-Nicolson
+    viscous_preconditioner: object = None  # its viscous.Preconditioner, kept by the Simulation
+    viscous_refresh: bool = True    # refactorise it this step (particles re-ordered)
 
 
 @nb.njit(cache=True)
@@ -192,6 +194,7 @@ class Simulation:
         self._bref = [(b.boundary.x, b.boundary.y, b.boundary.nx, b.boundary.ny) for b in sc.bodies]
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
         self._nl = None  # last neighbour list
+        self._preconditioner = Preconditioner()   # implicit viscous step
         # placed state of the boundary particles; bodies at rest are placed once
         self._bstate = np.zeros((9, nbnd))
         self._placed = False
@@ -297,7 +300,9 @@ class Simulation:
                         p0=sc.p0, convective=self.opt.convective_divergence,
                         implicit_viscous=self._implicit_now(),
                         viscous_rtol=self.opt.viscous_rtol,
-                        viscous_theta=self.opt.viscous_theta)
+                        viscous_theta=self.opt.viscous_theta,
+                        viscous_preconditioner=self._preconditioner,
+                        viscous_refresh=self.nstep % self.opt.reorder_every == 0)
 
     def _concentration_boundary(self, ctx):
         """Wall and ghost C from the fluid: insulated walls, dC/dn = 0 (eq. 35)."""
