@@ -29,7 +29,7 @@ from sphsolver.scenes.mixer import build_mixer  # noqa: E402
 from sphsolver.simulation import Simulation, SimulationDiverged, SolverOptions  # noqa: E402
 
 BASE = dict(re=3.94, sc=1000.0, beta_t=0.25, shifting=0.05, particles=800, scheme="recoupled")
-RE = [0.01, 1.0, 3.94, 100.0, 500.0]
+RE = [0.01, 0.1, 1.0, 3.94, 100.0, 500.0]
 BETA = [0.05, 0.25, 0.5, 1.0, 2.0]
 SC = [1.0, 1000.0, 1e5]
 PARTICLES = [400, 800, 3100]
@@ -49,11 +49,12 @@ def matrix():
     return runs
 
 
-def run_one(p, steps, revolutions):
+def run_one(p, steps, revolutions, viscous="explicit"):
     scene = build_mixer("circular", "co", re=p["re"], sc=p["sc"], particles=p["particles"],
                         revolutions=revolutions, spin_up_rev=0.25)
     sim = Simulation(scene, SolverOptions(scheme=p["scheme"], beta_t=p["beta_t"],
-                                          shifting=p["shifting"], max_density_error=0.10))
+                                          shifting=p["shifting"], max_density_error=0.10,
+                                          viscous=viscous))
     t_rev = 2 * math.pi / scene.params["omega"]
     t0 = time.time()
     outcome, diagnosis = "stable", ""
@@ -101,6 +102,8 @@ def main(argv=None):
     ap.add_argument("--out", default="results/stability", help="output folder")
     ap.add_argument("--re", type=float, nargs="+", default=None,
                     help="run only the matrix's runs at these Re (default: all)")
+    ap.add_argument("--viscous", choices=("explicit", "implicit", "auto"), default="explicit",
+                    help="viscous predictor of every run (SolverOptions.viscous)")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     runs = [p for p in matrix() if a.re is None or any(abs(p["re"] - r) < 1e-12 for r in a.re)]
@@ -109,7 +112,7 @@ def main(argv=None):
                          f"allowed: {', '.join(f'{r:g}' for r in RE)}")
     rows = []
     for k, p in enumerate(runs):
-        rows.append(run_one(p, a.steps, a.revolutions))
+        rows.append(dict(run_one(p, a.steps, a.revolutions, a.viscous), viscous=a.viscous))
         r = rows[-1]
         print(f"[{k + 1}] {p['scheme']:9s} Re={p['re']:<6g} Sc={p['sc']:<6g} beta={p['beta_t']:<4g} "
               f"eps={p['shifting']:<4g} N={p['particles']:<5d} -> {r['outcome']} "
@@ -117,8 +120,10 @@ def main(argv=None):
               flush=True)
     df = pd.DataFrame(rows)
     df.to_csv(os.path.join(a.out, "stability.csv"), index=False)
-    cols = ["scheme", "re", "sc", "beta_t", "shifting", "particles", "mach", "outcome", "steps",
-            "revolutions_reached", "steps_per_revolution", "max_density_error", "diagnosis"]
+    cols = ["scheme", "re", "sc", "beta_t", "shifting", "particles", "mach", "viscous", "outcome",
+            "steps",
+            "revolutions_reached", "steps_per_revolution", "max_density_error", "wall_time_s",
+            "diagnosis"]
     with open(os.path.join(a.out, "stability.md"), "w") as f:
         f.write(df[cols].to_markdown(index=False, floatfmt=".4g"))
         f.write("\n")
