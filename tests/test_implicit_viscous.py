@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from sphsolver import analytical as an
+from sphsolver import boundaries as bcs
 from sphsolver import schemes, viscous
 from sphsolver.scenes.channel import channel
 from sphsolver.scenes.mixer import build_mixer
@@ -40,8 +41,9 @@ def _context_after(sim, steps):
 
 @pytest.mark.parametrize("scene", ["channel", "mixer"])
 def test_assembled_laplacian_is_the_explicit_one(scene):
-    """L_eff u_f + L_fb c equals the fused pass's Laplacian (eq. 8) to round-off, walls and
-    moving ghosts included; and c + G u_f equals the no-slip wall values (eq. 36)."""
+    """The assembled L_eff u_f + L_fb c equals the fused pass's Laplacian (eq. 8) to
+    round-off, walls and moving ghosts included; and c + G u_f equals the no-slip wall
+    values (eq. 36)."""
     if scene == "channel":
         sim = Simulation(channel(20, L=L, nu=NU, force=0.0, u_wall=U0), SolverOptions(shifting=0.0))
     else:
@@ -50,11 +52,18 @@ def test_assembled_laplacian_is_the_explicit_one(scene):
     ctx = _context_after(sim, 30)
     s, nf = sim.s, sim.nf
     _, lap, _ = schemes._grad_lap(ctx, s, np.stack((s.u, s.v)), ())
-    Lm, Lfb, G = viscous.viscous_operator(ctx)
+    A, wall = viscous.system_matrix(ctx, 1.0)        # A = I - L_eff
     cu, cv = viscous.wall_velocity_offsets(ctx, s.u.size)
+    nl = ctx.nl
+    g = bcs.velocity_coupling(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
+                              ctx.bdepth)
     for k, (vel, c) in enumerate(((s.u, cu), (s.v, cv))):
-        assert np.max(np.abs(c + G @ vel[:nf] - vel[nf:])) <= 1e-12 * np.max(np.abs(vel))
-        got = Lm @ vel[:nf] + Lfb @ c
+        # u_b = c_b - g_b sum_f W_bf u_f
+        gu = np.array([-g[b] * np.sum(nl.w[nl.start[nf + b]:nl.start[nf + b + 1]]
+                                      * vel[nl.j[nl.start[nf + b]:nl.start[nf + b + 1]]])
+                       for b in range(g.size)])
+        assert np.max(np.abs(c + gu - vel[nf:])) <= 1e-12 * np.max(np.abs(vel))
+        got = vel[:nf] - A @ vel[:nf] + wall(c)
         scale = np.max(np.abs(lap[k])) or 1.0
         if scale > 0 and np.max(np.abs(vel)) > 0:
             assert np.max(np.abs(got - lap[k])) <= 1e-11 * scale

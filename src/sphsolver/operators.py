@@ -463,3 +463,66 @@ def laplacian_coefficients(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E):
             cinv = (h11 * ex * wx + h12 * (ex * wy + ey * wx) + h22 * ey * wy) * inv
             a[k] = -2.0 * (cinv + q1 * wx + q2 * wy)
     return a
+
+
+@nb.njit(cache=True)
+def implicit_viscous_matrix(nf, start, nbr, a, g, w, scale):
+    """CSR of A = I - scale L_eff, L_eff = L_ff + L_fb G (sphsolver.viscous).
+
+    a: the pair coefficients of :func:`laplacian_coefficients` (fluid rows);
+    boundary particle b = nbr - nf takes u_b = c_b - g_b sum_f W_bf u_f
+    (boundaries.velocity_coupling), so a fluid row's boundary pair (i, b)
+    adds -a_ib g_b W_bf at column f for every fluid f in b's row.  One serial
+    pass per row with a marker array; columns in order of first appearance.
+    Returns indptr, indices, data.
+    """
+    marker = np.full(nf, -1, np.int64)
+    count = np.zeros(nf + 1, np.int64)
+    for i in range(nf):            # pass 1: the number of distinct columns per row
+        n = 1
+        marker[i] = i
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            if j < nf:
+                if marker[j] != i:
+                    marker[j] = i
+                    n += 1
+            else:
+                for q in range(start[j], start[j + 1]):
+                    f = nbr[q]
+                    if marker[f] != i:
+                        marker[f] = i
+                        n += 1
+        count[i + 1] = count[i] + n
+    indices = np.empty(count[nf], np.int64)
+    data = np.zeros(count[nf])
+    slot = np.full(nf, -1, np.int64)
+    for i in range(nf):            # pass 2: L_eff row i, then A = I - scale L_eff
+        p0 = count[i]
+        p = p0 + 1
+        indices[p0] = i
+        slot[i] = p0
+        diag = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            diag -= a[k]
+            if j < nf:
+                if slot[j] < p0:
+                    slot[j] = p
+                    indices[p] = j
+                    p += 1
+                data[slot[j]] += a[k]
+            else:
+                cb = -a[k] * g[j - nf]
+                for q in range(start[j], start[j + 1]):
+                    f = nbr[q]
+                    if slot[f] < p0:
+                        slot[f] = p
+                        indices[p] = f
+                        p += 1
+                    data[slot[f]] += cb * w[q]
+        data[p0] += diag
+        for q in range(p0, count[i + 1]):
+            data[q] *= -scale
+        data[p0] += 1.0
+    return count, indices, data

@@ -7,8 +7,9 @@ the acoustic limit.  Backward Euler,
     (I - dt nu L) V* = V^n + dt g,
 
 is unconditionally stable.  L is the Fatehi-Manzari Laplacian (eq. 8) [FM2011]
-of the step's pair list, assembled as a sparse matrix
-(operators.laplacian_coefficients: the same sums the explicit pass applies).
+of the step's pair list, assembled as a sparse matrix in one Numba pass
+(operators.laplacian_coefficients: the same sums the explicit pass applies;
+operators.implicit_viscous_matrix: the CSR rows).
 The no-slip walls enter the matrix, not as lagged values: the wall and ghost
 velocities of eq. 36 are affine in the fluid's, u_b = c_b - g_b sum_f W_bf u_f
 (boundaries.velocity_coupling), so L_fluid,boundary u_b = L_fb c + L_fb G u_f.
@@ -66,32 +67,27 @@ class ViscousSolveFailed(RuntimeError):
                          f"residual {residual:.3g} after {iterations} iterations")
 
 
-def viscous_operator(ctx):
-    """(L_eff, L_fb, G): L u over the fluid = L_eff u_f + L_fb c for walls u_b = c + G u_f.
-
-    L_eff = L_ff + L_fb G (nf x nf, CSR), L_fb (nf x nb) the fluid rows'
-    coefficients on boundary particles.
-    """
+def system_matrix(ctx, scale):
+    """A = I - scale L_eff (CSR), assembled in one Numba pass (operators.implicit_viscous_matrix),
+    and wall(c) = L_fb c, the boundary particles' part of L for wall values c."""
     nl, nf = ctx.nl, ctx.nf
-    nbnd = ctx.bnx.size
     start = nl.start
     m = int(start[nf])
     a = op.laplacian_coefficients(nf, start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V,
                                   ctx.B, ctx.Bh, ctx.E)
-    rows = np.repeat(np.arange(nf), np.diff(start[:nf + 1]))
-    cols = nl.j[:m].astype(np.int64)
-    fluid = cols < nf
-    diag = -np.bincount(rows, weights=a, minlength=nf)
-    Lff = sp.csr_matrix((a[fluid], (rows[fluid], cols[fluid])), shape=(nf, nf)) + sp.diags(diag)
-    if nbnd == 0:
-        return Lff.tocsr(), None, None
-    Lfb = sp.csr_matrix((a[~fluid], (rows[~fluid], cols[~fluid] - nf)), shape=(nf, nbnd))
-    g = bc.velocity_coupling(nf, start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth)
-    bstart = start[nf:] - start[nf]
-    counts = np.diff(bstart)
-    G = sp.csr_matrix((-np.repeat(g, counts) * nl.w[m:int(start[-1])],
-                       nl.j[m:int(start[-1])].astype(np.int64), bstart), shape=(nbnd, nf))
-    return (Lff + Lfb @ G).tocsr(), Lfb, G
+    g = (bc.velocity_coupling(nf, start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth)
+         if ctx.bnx.size else np.zeros(0))
+    indptr, indices, data = op.implicit_viscous_matrix(nf, start, nl.j, a, g, nl.w, scale)
+    A = sp.csr_matrix((data, indices, indptr), shape=(nf, nf))
+    cols = nl.j[:m]
+    at_wall = np.flatnonzero(cols >= nf)
+    rows = np.searchsorted(start[:nf + 1], at_wall, side="right") - 1
+    coeff, bidx = a[at_wall], cols[at_wall] - nf
+
+    def wall(c):
+        return np.bincount(rows, weights=coeff * c[bidx], minlength=nf)
+
+    return A, wall
 
 
 def wall_velocity_offsets(ctx, n):
@@ -115,17 +111,16 @@ def implicit_update(ctx, s, dt, rtol, theta=1.0, lap=None, preconditioner=None,
     ``refresh``); None factorises afresh.
     """
     nf = ctx.nf
-    L, Lfb, _ = viscous_operator(ctx)
-    A = (sp.identity(nf, format="csr") - (theta * dt * ctx.nu) * L).tocsr()
+    A, wall = system_matrix(ctx, theta * dt * ctx.nu)
     M = (preconditioner or Preconditioner()).get(A, refresh)
     out, iters = [], []
-    walls = wall_velocity_offsets(ctx, s.u.size) if Lfb is not None else (None, None)
+    walls = wall_velocity_offsets(ctx, s.u.size) if ctx.bnx.size else (None, None)
     lap = lap if theta < 1.0 else (None, None)
     for name, vel, gk, c, ln in (("u", s.u, ctx.g[0], walls[0], lap[0]),
                                  ("v", s.v, ctx.g[1], walls[1], lap[1])):
         b = vel[:nf] + dt * gk
         if c is not None:
-            b = b + (theta * dt * ctx.nu) * (Lfb @ c)
+            b = b + (theta * dt * ctx.nu) * wall(c)
         if ln is not None:
             b = b + ((1.0 - theta) * dt * ctx.nu) * ln
         count = [0]
