@@ -1,0 +1,112 @@
+"""Cost of the implicit viscous step (sphsolver.viscous) against the explicit one.
+
+The circular co-rotating mixer at a low Re (default 0.01, where the viscous
+limit binds), sound speed from the physics, re-coupled scheme, one thread:
+for each particle count, the time per step of the explicit and the implicit
+viscous predictor (median of --repeats blocks of --steps steps, each run at
+its own stable step), the implicit step's parts (matrix assembly, GMRES with
+its ILU), the GMRES iterations per solve, and the steps and seconds per
+revolution.
+
+    python benchmarks/implicit_viscous.py [--sizes 6200 25000] [--re 0.01]
+        [--out results/benchmarks/implicit_viscous.json]
+"""
+
+import argparse
+import json
+import platform
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))
+
+
+def measure(particles, re, viscous_mode, steps, repeats):
+    import numpy as np
+
+    from sphsolver import viscous
+    from sphsolver.scenes.mixer import build_mixer
+    from sphsolver.simulation import Simulation, SolverOptions
+    scene = build_mixer("circular", "co", re=re, particles=particles, spin_up_rev=0.25)
+    sim = Simulation(scene, SolverOptions(beta_t=0.4, viscous=viscous_mode,
+                                          conservative_diffusion=True, max_density_error=0.1))
+    parts = {"assembly": 0.0, "solve": 0.0, "iterations": [], "calls": 0}
+    matrix, update = viscous.system_matrix, viscous.implicit_update
+
+    def timed_matrix(*a, **k):
+        t0 = time.perf_counter()
+        out = matrix(*a, **k)
+        parts["assembly"] += time.perf_counter() - t0
+        return out
+
+    def timed_update(*a, **k):
+        t0 = time.perf_counter()
+        out = update(*a, **k)
+        parts["solve"] += time.perf_counter() - t0
+        parts["iterations"].append(out[2]["iterations_u"] + out[2]["iterations_v"])
+        parts["calls"] += 1
+        return out
+
+    for _ in range(20):                       # compile, fill the lists
+        sim.step(sim.stable_dt())
+    viscous.system_matrix, viscous.implicit_update = timed_matrix, timed_update
+    try:
+        blocks = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                sim.step(sim.stable_dt())
+            blocks.append((time.perf_counter() - t0) / steps)
+    finally:
+        viscous.system_matrix, viscous.implicit_update = matrix, update
+    t = float(np.median(blocks))
+    calls = max(1, parts["calls"])
+    steps_per_rev = scene.params["t_rev"] / sim.stable_dt()
+    row = {"particles_requested": particles, "n_fluid": sim.nf, "re": re,
+           "viscous": viscous_mode, "mach": scene.params["mach"], "s_per_step": t,
+           "us_per_fluid_particle_step": 1e6 * t / sim.nf,
+           "spread_us": 1e6 * (max(blocks) - min(blocks)) / sim.nf,
+           "steps_per_revolution": steps_per_rev, "s_per_revolution": steps_per_rev * t}
+    if parts["calls"]:
+        # the solve includes the assembly; per fluid particle and step
+        row.update(assembly_us=1e6 * (parts["assembly"] - 0.0) / calls / sim.nf,
+                   implicit_solve_us=1e6 * (parts["solve"] - parts["assembly"]) / calls / sim.nf,
+                   gmres_iterations_per_solve=float(np.mean(parts["iterations"])) / 2.0)
+    return row
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[6200, 25000])
+    ap.add_argument("--re", type=float, default=0.01)
+    ap.add_argument("--steps", type=int, default=10)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "implicit_viscous.json"))
+    a = ap.parse_args(argv)
+    import numba
+    numba.set_num_threads(1)
+    rows = [measure(n, a.re, mode, a.steps, a.repeats)
+            for n in a.sizes for mode in ("explicit", "implicit")]
+    out = Path(a.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    meta = {"machine": platform.machine(), "python": platform.python_version(),
+            "threads": 1, "steps": a.steps, "repeats": a.repeats}
+    out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
+    lines = [f"# Implicit viscous step: cost at Re {a.re:g} (one thread)", "",
+             "| fluid particles | viscous | Mach | us / particle-step (spread) | assembly us | "
+             "GMRES+ILU us | iterations / solve | steps / rev. | s / rev. |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['n_fluid']} | {r['viscous']} | {r['mach']:.4f} | "
+                     f"{r['us_per_fluid_particle_step']:.3f} ({r['spread_us']:.3f}) | "
+                     f"{r.get('assembly_us', 0.0):.3f} | {r.get('implicit_solve_us', 0.0):.3f} | "
+                     f"{r.get('gmres_iterations_per_solve', 0.0):.1f} | "
+                     f"{r['steps_per_revolution']:.0f} | {r['s_per_revolution']:.0f} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
