@@ -729,3 +729,20 @@ def test_numerics_labels_each_change_and_measures_it_against_the_defaults():
     with pytest.raises(SystemExit, match="one parameter at a time"):
         numerics.build(rows + [_numerics_row("circular", "co", 0.2, beta_t=0.2, particles=1500)],
                        3100)
+
+
+def test_findings_reads_the_papers_five_claims_off_the_curves():
+    findings = load_script("findings")
+    R = findings.REVS
+    cur = {}
+    for re, t_rev, lead in ((3.94, 0.1, 0.01), (7.88, 0.05, 0.001)):
+        cur[("circular", "co", re)] = (0.9 - 0.04 * R, t_rev)
+        cur[("circular", "counter", re)] = (0.9 - 0.05 * R, t_rev)
+        # counter ahead early, co ahead from revolution 8 on
+        cur[("twin", "counter", re)] = (0.9 - 0.05 * R, t_rev)
+        cur[("twin", "co", re)] = (0.9 - 0.05 * R - lead * (R - 8.0), t_rev)
+    lines, verdicts = findings.check(cur)
+    # 3: at Re 7.88 twin co is best but only 52 % better (eps 73 % at Re 3.94)
+    assert verdicts == {1: True, 2: True, 3: False, 4: True, 5: True}
+    assert "twin co eps = 73.3 %" in lines[2] and "twin co eps = 52.3 %" in lines[2]
+    assert "co ahead from revolution 8.25 on" in lines[3]

@@ -77,3 +77,19 @@ rule figures:
         " --figures {output}"
         " --paired-axes {params.paired}"
         " > {log} 2>&1"
+
+
+rule findings:
+    input:
+        case_files(),
+    output:
+        f"{RESULTS}/findings.md",
+    log:
+        f"{LOGS}/findings.log",
+    params:
+        revolution=config["table_revolution"],
+    conda:
+        "../envs/sphsolver.yaml"
+    shell:
+        "python workflow/scripts/findings.py --cases {input} --revolution {params.revolution}"
+        " --out-md {output} > {log} 2>&1"

@@ -116,11 +116,12 @@ def keep_diverged_flag(wildcards):
 
 
 def final_targets():
-    """Everything `snakemake` builds by default: cases, table and figures."""
+    """Everything `snakemake` builds by default: cases, table, figures and the paper's findings."""
     return case_files() + [
         f"{RESULTS}/table.csv",
         f"{RESULTS}/table.md",
         f"{RESULTS}/figures",
+        f"{RESULTS}/findings.md",
     ]
 
 
