@@ -23,9 +23,10 @@ from .driver import Run, write
 # an impulsive start in a weakly compressible fluid sends a pressure shock of
 # relative size ~Mach through the chamber.
 SPIN_UP_REVOLUTIONS = 0.25
-# In the narrow blade-tip/wall gap the viscous pressure at Re ~ 4 reaches
-# ~6 rho U^2, i.e. |rho/rho0 - 1| ~ 6 % at Mach 0.1 (measured: 5-7 % after
-# spin-up at 6,200 particles), so the mixer watchdog allows 10 %.
+# The sound speed keeps |rho/rho0 - 1| near 1 % (physics.density_variation,
+# sphsolver.soundspeed); the watchdog's 10 % leaves room for the blade tips'
+# local peaks and for runs at an explicit Mach number (at Mach 0.1 the tip
+# gap reaches 5-7 %, measured after the spin-up at 6,200 particles).
 MAX_DENSITY_ERROR = 0.10
 
 # The study's defaults: the one place the command line (sphsolver.cli), the
