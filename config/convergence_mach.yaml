@@ -1,7 +1,8 @@
 # Mach convergence of Table 1 at Re 3.94 (issue 13 item 1, first part): the
-# four mixers at Mach 0.1 (today's c0 = 10 tip speeds), 0.05 and 0.025, at
-# 1,500 and 3,100 particles.  The Mach number is an extra axis here (run_case
-# takes --mach; the scene's default is 0.1), and the table pairs each case
+# four mixers at Mach 0.1 (c0 = 10 tip speeds, the earlier default), 0.05 and
+# 0.025, at 1,500 and 3,100 particles.  The Mach number is an extra axis here
+# (run_case takes --mach, which wins over the sound speed from the physics,
+# the scene's default), and the table pairs each case
 # with the circular co-rotating reference at the same Mach.  The steps grow as
 # 1/Mach.  About 40 min on 2 cores:
 #   snakemake --cores 2 table --configfile config/convergence_mach.yaml

@@ -189,8 +189,9 @@ def test_a_new_axis_needs_only_its_declaration(tmp_path):
             assert f" --dummy {d} " in line
     # the table pairs by every paired axis, the new one included
     table = next(l for l in out.splitlines() if "workflow/scripts/table.py" in l)
-    from sphsolver import sweep
-    assert f"--paired-axes {','.join(sweep.paired_axes(sweep.load_axes()))},dummy" in table
+    assert ("--paired-axes re,particles,scheme,beta_t,shifting,shifting_form,fickian_a,sc,"
+            "speed_ratio,hub_separation,blade_phases,outline,fillet,spin_up_revolutions,"
+            "transport,viscous,dummy") in table
 
     cfg.write_text(DUMMY_AXIS + "sweep:\n  geometry: [circular]\n  rotation: [co]\n"
                    "  re: [3.94]\n  dummy: [0]\n")
@@ -702,6 +703,7 @@ def test_speed_ratio_study_plans_six_signed_ratios(tmp_path):
 def _numerics_row(geometry, rotation, D, **changes):
     row = dict(geometry=geometry, rotation=rotation, re=3.94, particles=3100, beta_t=0.4,
                density_variation=0.01, mach=math.nan, shifting=0.05, shifting_form="paper",
+               scheme="recoupled", fickian_a=2.0, viscous="explicit", speed_ratio=1.0,
                c0_criterion="lubrication", mach_run=0.04, n_fluid=3100, D=D,
                max_density_error=0.01, steps=1, wall_time_s=1.0, file="x.nc")
     row.update(changes)
@@ -742,7 +744,9 @@ def test_findings_reads_the_papers_five_claims_off_the_curves():
         cur[("twin", "counter", re)] = (0.9 - 0.05 * R, t_rev)
         cur[("twin", "co", re)] = (0.9 - 0.05 * R - lead * (R - 8.0), t_rev)
     lines, verdicts = findings.check(cur)
-    # 3: at Re 7.88 twin co is best but only 52 % better (eps 73 % at Re 3.94)
-    assert verdicts == {1: True, 2: True, 3: False, 4: True, 5: True}
+    # 3: at Re 7.88 twin co is best but only 52 % better (eps 73 % at Re 3.94);
+    # 5: the twin co curves of the two Re differ by up to 57 % of their mean
+    assert verdicts == {1: True, 2: True, 3: False, 4: True, 5: False}
+    assert "twin co 57 %" in lines[4] and "circular co 0 %" in lines[4]
     assert "twin co eps = 73.3 %" in lines[2] and "twin co eps = 52.3 %" in lines[2]
     assert "co ahead from revolution 8.25 on" in lines[3]

@@ -49,7 +49,7 @@ PARAMETER_UNITS = {
 }
 _BODY_UNITS = {"_x": "m", "_y": "m", "_omega": "s-1", "_phase_deg": "degree"}
 # run parameters in units of the blade length (the scene's copies are in metres)
-_RUN_UNITS = {"hub_separation": "1"}
+_RUN_UNITS = {"hub_separation": "1", "fillet": "1"}
 
 
 def parameter_units(params):

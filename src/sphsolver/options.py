@@ -25,7 +25,8 @@ SCHEMES = {
 # The viscous part of the predictor (eqs. 20-21), name -> what it is.
 VISCOUS = {
     "explicit": "V* = V^n + dt (g + nu L V^n); dt <= beta_t dx^2 / nu (eq. 28)",
-    "implicit": "(I - dt nu L) V* = V^n + dt g, backward Euler (sphsolver.viscous); no viscous limit",
+    "implicit": "(I - theta dt nu L) V* = V^n + dt g + (1 - theta) dt nu L V^n (sphsolver.viscous; "
+                "theta 1 backward Euler, 0.5 Crank-Nicolson); no viscous limit",
     "auto": "implicit in the steps where dx^2 / nu would be the smallest limit of eq. 28",
 }
 

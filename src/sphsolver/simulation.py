@@ -7,7 +7,7 @@ coefficient is > 0.
 """
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numba as nb
 import numpy as np
@@ -317,6 +317,8 @@ class Simulation:
         ctx = self._context()
         if dt is None:
             dt = self.stable_dt()
+            if ctx.implicit_viscous != self._implicit_now():   # auto switched with this dt
+                ctx = replace(ctx, implicit_viscous=self._implicit_now())
         # the concentration's gradient and Laplacian (eq. 27), or its
         # conservative Laplacian, ride along in the scheme's operator pass
         has_C = s.C is not None
@@ -396,6 +398,7 @@ class Simulation:
         cx = np.floor((s.x[:nf] - self.lo[0]) / self.h).astype(np.int64)
         cy = np.floor((s.y[:nf] - self.lo[1]) / self.h).astype(np.int64)
         perm = np.lexsort((cx, cy))
+        self._preconditioner.operator = None   # its rows follow the old order
         for k in ("x", "y", "u", "v", "rho", "p", "m"):
             a = getattr(s, k)
             a[:nf] = a[:nf][perm]

@@ -116,13 +116,14 @@ def keep_diverged_flag(wildcards):
 
 
 def final_targets():
-    """Everything `snakemake` builds by default: cases, table, figures and the paper's findings."""
+    """Everything `snakemake` builds by default: cases, table and figures, and the
+    paper's findings where the sweep varies nothing but geometry, rotation and Re."""
+    findings = sweeps.swept_axes(SWEEP, AXES) <= {"geometry", "rotation", "re"}
     return case_files() + [
         f"{RESULTS}/table.csv",
         f"{RESULTS}/table.md",
         f"{RESULTS}/figures",
-        f"{RESULTS}/findings.md",
-    ]
+    ] + ([f"{RESULTS}/findings.md"] if findings else [])
 
 
 # SPHERIC test 6 validation runs (workflow/rules/studies.smk).

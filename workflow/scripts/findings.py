@@ -23,11 +23,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from table import load_case, package_version  # noqa: E402
 
 REVS = np.linspace(1.0, 15.0, 57)   # every quarter revolution from 1 to 15
+# item 5: the curves of the three Re count as alike if, at every revolution,
+# their spread is below this fraction of their mean
+LIKENESS = 0.2
 
 
 def curves(paths):
-    """{(geometry, rotation, re): (D on REVS, t_rev)} from complete case files."""
-    out = {}
+    """{(geometry, rotation, re): (D on REVS, t_rev)} from complete case files, and the
+    last revolution every file reaches."""
+    out, last = {}, np.inf
     for p in paths:
         c = load_case(p)
         key = (c["geometry"], c["rotation"], round(float(c["re"]), 6))
@@ -35,7 +39,8 @@ def curves(paths):
             raise SystemExit(f"findings.py: two files for {key}; give one sweep's cases")
         out[key] = (np.interp(REVS, c["revolution"], c["mixing_index"]),
                     float(c["t_revolution"]))
-    return out
+        last = min(last, float(np.nanmax(c["revolution"])))
+    return out, last
 
 
 def at(D, rev):
@@ -96,14 +101,18 @@ def check(cur, revolution=15.0):
         Ds = np.array([cur[(g, o, r)][0] for r in res])
         spread.append((g, o, float(np.max(np.ptp(Ds, axis=0) / np.mean(Ds, axis=0)))))
     t15 = [(r, revolution * cur[("twin", "co", r)][1]) for r in res]
-    faster = all(a[1] > b[1] for a, b in zip(t15, t15[1:]))
-    verdicts[5] = faster
+    if len(res) > 1:
+        verdicts[5] = all(sp <= LIKENESS for _, _, sp in spread)
+        verdict = "Yes" if verdicts[5] else "No"
+    else:
+        verdict = "Not checked: one Re"
     lines.append("5. **Alike in revolutions, sooner in time at higher Re**: largest spread of D "
-                 "across Re at equal revolution (in % of the mean): " + ", ".join(
-                     f"{g} {o} {100 * s:.0f} %" for g, o, s in spread)
-                 + "; time to revolution 15: " + ", ".join(f"{t:.2f} s (Re {r:g})" for r, t in t15)
-                 + f". Sooner at higher Re: {'yes' if faster else 'no'}; the curves' likeness "
-                   "is the spread (Fig. 10 of the paper shows the twin co-rotating curves).")
+                 "across Re at equal revolution (in % of the mean; alike below "
+                 f"{100 * LIKENESS:.0f} %): " + ", ".join(
+                     f"{g} {o} {100 * sp:.0f} %" for g, o, sp in spread)
+                 + f". {verdict}. Sooner in time by construction (omega grows with Re): "
+                 + "twin co reaches revolution 15 at " + ", ".join(
+                     f"{t:.2f} s (Re {r:g})" for r, t in t15) + ".")
     return lines, verdicts
 
 
@@ -113,10 +122,15 @@ def main(argv=None):
     ap.add_argument("--revolution", type=float, default=15.0)
     ap.add_argument("--out-md", required=True)
     a = ap.parse_args(argv)
-    lines, verdicts = check(curves(a.cases), a.revolution)
-    text = ["# The paper's qualitative findings (section 8), checked", ""] + lines + [
-        "", f"Reproduced: {sum(verdicts.values())} of {len(verdicts)}. "
-            f"sphsolver {package_version()}."]
+    cur, last = curves(a.cases)
+    title = ["# The paper's qualitative findings (section 8), checked", ""]
+    if last < max(a.revolution, REVS[-1]) - 1e-9:
+        text = title + [f"Not checked: the runs end at revolution {last:g}; the findings are "
+                        f"read up to revolution {REVS[-1]:g}. sphsolver {package_version()}."]
+    else:
+        lines, verdicts = check(cur, a.revolution)
+        text = title + lines + ["", f"Reproduced: {sum(verdicts.values())} of {len(verdicts)} "
+                                    f"checked. sphsolver {package_version()}."]
     Path(a.out_md).parent.mkdir(parents=True, exist_ok=True)
     Path(a.out_md).write_text("\n".join(text) + "\n")
     print("\n".join(text))

@@ -34,7 +34,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from table import CASE_ORDER, REFERENCE, _scalar, mixing_index_at, package_version  # noqa: E402
 
 # the numerical parameters a set is defined by, as the NetCDF attributes name them
-PARAMETERS = ("particles", "beta_t", "density_variation", "mach", "shifting", "shifting_form")
+PARAMETERS = ("particles", "scheme", "beta_t", "density_variation", "mach", "shifting",
+              "shifting_form", "fickian_a", "viscous", "speed_ratio")
 # the choices the paper leaves open (issue 13 item 4), on top of the numerics
 CHOICES = ("hub_separation", "blade_phases", "outline", "fillet", "spin_up_revolutions", "sc",
            "transport")
@@ -49,13 +50,17 @@ GOAL_D_PERCENT = 2.0
 def _choices(a):
     """The paper's open choices a case file records (files before them: the defaults)."""
     from sphsolver.studies.mixer import DEFAULTS
+    if "transport" not in a and "conservative_diffusion" in a:   # files before the axis
+        a = dict(a, transport="conservative" if a["conservative_diffusion"] else "paper")
     out = {k: a.get(k, DEFAULTS[k]) for k in CHOICES}
     for k in ("hub_separation", "fillet", "spin_up_revolutions", "sc"):
-        out[k] = float(out[k])
+        if out[k] != "scene file":
+            out[k] = float(out[k])
     return out
 
 
 def load(path, revolution):
+    from sphsolver.studies.mixer import DEFAULTS
     with xr.open_dataset(path) as ds:
         a = {k: _scalar(v) for k, v in ds.attrs.items()}
         rev = np.asarray(ds["revolution"].values, float)
@@ -76,7 +81,9 @@ def load(path, revolution):
                density_variation=math.nan if explicit else float(a["density_variation"]),
                mach=float(a["mach"]) if explicit else math.nan,
                shifting=float(a["shifting"]), shifting_form=str(a["shifting_form"]),
-               **_choices(a),
+               scheme=str(a["scheme"]), fickian_a=float(a.get("fickian_a", DEFAULTS["fickian_a"])),
+               viscous=str(a.get("viscous", "explicit")),
+               speed_ratio=float(a.get("speed_ratio", 1.0)), **_choices(a),
                c0_criterion=a.get("c0_criterion", "mach"), mach_run=float(a["mach"]),
                n_fluid=int(a["n_fluid_particles"]), D=d,
                max_density_error=float(np.max(err[spun])) if spun.any() else math.nan,
@@ -113,20 +120,26 @@ def build(rows, base_particles, parameters=PARAMETERS):
     """One row per run: eps within its set, changes against the default set's same case."""
     df = pd.DataFrame(rows)
     df["set"] = [set_key(r, parameters) for r in rows]
+    twice = df[df.duplicated(["set", "case"], keep=False)]
+    if len(twice):
+        raise SystemExit(f"numerics.py: two runs of {twice['case'].iloc[0]} with the same "
+                         f"parameters: {', '.join(twice['file'])}")
     base = default_set(base_particles, parameters)
     labels = {s: _label(s, base, parameters) for s in set(df["set"])}
-    ref = {r["set"]: r["D"] for _, r in df.iterrows()
+    # the reference of a set at each Re
+    ref = {(r["set"], r["re"]): r["D"] for _, r in df.iterrows()
            if (r["geometry"], r["rotation"]) == REFERENCE}
-    if base not in ref:
+    if not any(s == base for s, _ in ref):
         raise SystemExit(f"numerics.py: no circular-co run at the defaults "
                          f"({', '.join(f'{k} {v}' for k, v in zip(parameters, base))})")
-    for s, (par, _) in labels.items():   # a twin-only choice leaves the reference as it is
-        if s not in ref and par in TWIN_ONLY:
-            ref[s] = ref[base]
-    missing = sorted({str(s) for s in df["set"] if s not in ref})
+    for s, re in set(zip(df["set"], df["re"])):   # a twin-only choice: the default reference
+        if (s, re) not in ref and labels[s][0] in TWIN_ONLY and (base, re) in ref:
+            ref[(s, re)] = ref[(base, re)]
+    missing = sorted({f"{s} at Re {re:g}" for s, re in zip(df["set"], df["re"])
+                      if (s, re) not in ref})
     if missing:
-        raise SystemExit(f"numerics.py: no circular-co run for the set(s) {', '.join(missing)}")
-    df["D_ref"] = [ref[s] for s in df["set"]]
+        raise SystemExit(f"numerics.py: no circular-co run for {', '.join(missing)}")
+    df["D_ref"] = [ref[(s, re)] for s, re in zip(df["set"], df["re"])]
     df["eps_percent"] = 100.0 * (df["D_ref"] - df["D"]) / df["D_ref"]
     df["parameter"] = [labels[s][0] for s in df["set"]]
     df["value"] = [labels[s][1] for s in df["set"]]

@@ -49,9 +49,10 @@ def matrix():
     return runs
 
 
-def run_one(p, steps, revolutions, viscous="explicit"):
+def run_one(p, steps, revolutions, viscous="explicit", mach=None):
     scene = build_mixer("circular", "co", re=p["re"], sc=p["sc"], particles=p["particles"],
-                        revolutions=revolutions, spin_up_rev=0.25)
+                        revolutions=revolutions, spin_up_rev=0.25,
+                        **({} if mach is None else {"mach": mach}))
     sim = Simulation(scene, SolverOptions(scheme=p["scheme"], beta_t=p["beta_t"],
                                           shifting=p["shifting"], max_density_error=0.10,
                                           viscous=viscous))
@@ -104,6 +105,9 @@ def main(argv=None):
                     help="run only the matrix's runs at these Re (default: all)")
     ap.add_argument("--viscous", choices=("explicit", "implicit", "auto"), default="explicit",
                     help="viscous predictor of every run (SolverOptions.viscous)")
+    ap.add_argument("--mach", type=float, default=None,
+                    help="Mach number of the tip speed (default: the sound speed from the "
+                         "physics; the matrix in results/stability/ ran at 0.1)")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     runs = [p for p in matrix() if a.re is None or any(abs(p["re"] - r) < 1e-12 for r in a.re)]
@@ -112,7 +116,7 @@ def main(argv=None):
                          f"allowed: {', '.join(f'{r:g}' for r in RE)}")
     rows = []
     for k, p in enumerate(runs):
-        rows.append(dict(run_one(p, a.steps, a.revolutions, a.viscous), viscous=a.viscous))
+        rows.append(dict(run_one(p, a.steps, a.revolutions, a.viscous, a.mach), viscous=a.viscous))
         r = rows[-1]
         print(f"[{k + 1}] {p['scheme']:9s} Re={p['re']:<6g} Sc={p['sc']:<6g} beta={p['beta_t']:<4g} "
               f"eps={p['shifting']:<4g} N={p['particles']:<5d} -> {r['outcome']} "

@@ -153,6 +153,23 @@ def mixing_index_at(revolution, mixing_index, target):
     return float(d[-1]), last, False
 
 
+def paper_design(case):
+    """Equal blade speeds, hubs L apart, the default blade angles and twin outline
+    (files before these attributes: the defaults)."""
+    same = {"speed_ratio": 1.0, "hub_separation": 1.0, "blade_phases": "hv",
+            "outline": "circles", "fillet": 0.1}
+    for key, value in same.items():
+        got = case.get(key, value)
+        if isinstance(value, float):
+            try:
+                got = float(got)
+            except ValueError:   # "scene file"
+                return False
+        if got != value:
+            return False
+    return True
+
+
 def paper_value(geometry, rotation, re_value):
     table = PAPER_TABLE1.get((geometry, rotation), {})
     for re_paper, value in table.items():
@@ -217,10 +234,9 @@ def build_table(cases, target=15.0, keys=SWEEP_KEYS, target_d=None, equal_power=
                 notes.append(f"reference ran only {ref_at:g} revolutions")
                 d_ref = math.nan
         eps = (d_ref - d) / d_ref if np.isfinite(d_ref) and d_ref != 0 else math.nan
-        # the paper's value only for the paper's blades: equal speeds, hubs L apart
-        paper = (paper_value(c["geometry"], c["rotation"], c["re"])
-                 if float(c.get("speed_ratio", 1.0)) == 1.0
-                 and float(c.get("hub_separation", 1.0)) == 1.0 else math.nan)
+        # the paper's value only for the paper's design (docs/geometry.md)
+        paper = (paper_value(c["geometry"], c["rotation"], c["re"]) if paper_design(c)
+                 else math.nan)
         # mixing per energy: the energy put in to this revolution, the energy to
         # reach the reference's D at it, and the improvement at equal energy
         e = energy_at(c["revolution"], c["energy"], at_rev)

@@ -248,13 +248,18 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
     C_mean = float(np.mean(C0))
     half = np.asarray(scn.labels.get("half", C0 > 0.5))
     snap_revs = sorted({float(r) for r in snapshots if r <= revolutions + 1e-9})
+    # with a scene file the hubs, blades and outline are the file's (scene_* attributes)
+    geo = dict(hub_separation=float(hub_separation), blade_phases=blade_phases,
+               outline=outline, fillet=float(fillet))
+    if scene:
+        geo = dict.fromkeys(geo, "scene file")
     params = dict(geometry=geometry, rotation=rotation, re=float(re), sc=float(sc),
-                  speed_ratio=float(speed_ratio), hub_separation=float(hub_separation),
+                  speed_ratio=float(speed_ratio), hub_separation=geo["hub_separation"],
                   particles=int(particles), revolutions=float(revolutions), scheme=scheme,
                   beta_t=float(beta_t), shifting=float(shifting),
                   shifting_form=shifting_form, fickian_a=float(fickian_a),
                   transport=transport, conservative_diffusion=TRANSPORTS[transport],
-                  blade_phases=blade_phases, outline=outline, fillet=float(fillet),
+                  blade_phases=geo["blade_phases"], outline=geo["outline"], fillet=geo["fillet"],
                   viscous=viscous,
                   samples_per_revolution=int(samples_per_revolution),
                   spin_up_revolutions=float(spin_up_revolutions),
