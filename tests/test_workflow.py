@@ -750,3 +750,20 @@ def test_findings_reads_the_papers_five_claims_off_the_curves():
     assert "twin co 57 %" in lines[4] and "circular co 0 %" in lines[4]
     assert "twin co eps = 73.3 %" in lines[2] and "twin co eps = 52.3 %" in lines[2]
     assert "co ahead from revolution 8.25 on" in lines[3]
+
+
+@pytest.mark.parametrize("name", ["sensitivity.yaml", "convergence_numerics.yaml"])
+def test_every_case_of_the_study_configs_builds(name):
+    """Each case's scene passes the geometry checks (no blades that collide, no gap under
+    2 dx) at the config's resolution."""
+    import yaml
+    from sphsolver import sweep
+    from sphsolver.studies.mixer import DEFAULTS, case_scene
+    cfg = yaml.safe_load((ROOT / "config" / name).read_text())
+    axes = sweep.load_axes(cfg.get("extra_axes", []))
+    cases = sweep.build_cases(sweep.sweep_values(cfg["sweep"], axes, DEFAULTS), axes)
+    shape = ("geometry", "rotation", "re", "sc", "particles", "speed_ratio", "hub_separation",
+             "blade_phases", "outline", "fillet", "spin_up_revolutions", "density_variation")
+    for case in cases.values():
+        sc = case_scene(**{k: v for k, v in case.items() if k in shape})
+        assert sc.n_fluid > 0.9 * case["particles"]

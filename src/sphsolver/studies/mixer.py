@@ -193,6 +193,26 @@ def _write_vtk(folder, rev, f):
 D = DEFAULTS
 
 
+def case_scene(geometry, rotation, re, sc=D["sc"], particles=D["particles"],
+               revolutions=D["revolutions"], scene=None, speed_ratio=D["speed_ratio"],
+               hub_separation=D["hub_separation"], blade_phases=D["blade_phases"],
+               outline=D["outline"], fillet=D["fillet"],
+               spin_up_revolutions=D["spin_up_revolutions"], mach=None, density_variation=None):
+    """The mixer Scene of one case (the run_case parameters that shape it)."""
+    from ..scenes.mixer import BLADE_PHASES, build_mixer
+    return build_mixer(geometry=geometry, rotation=rotation, re=re, sc=sc, particles=particles,
+                       revolutions=revolutions, scene_file=scene, speed_ratio=speed_ratio,
+                       spin_up_rev=spin_up_revolutions,
+                       **({} if mach is None else {"mach": float(mach)}),
+                       **({} if density_variation is None
+                          else {"density_variation": float(density_variation)}),
+                       # the scene file holds its own hubs, blades and outline
+                       **({} if scene else dict(
+                           hub_separation=hub_separation, outline=outline, fillet=fillet,
+                           phase_left_deg=BLADE_PHASES[blade_phases][0],
+                           phase_right_deg=BLADE_PHASES[blade_phases][1])))
+
+
 def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ratio"],
              hub_separation=D["hub_separation"], particles=D["particles"],
              revolutions=D["revolutions"], scheme=D["scheme"], beta_t=D["beta_t"],
@@ -218,22 +238,15 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
     checkpoint was made with other parameters raises :class:`ResumeMismatch`.
     """
     from ..options import TRANSPORTS
-    from ..scenes.mixer import BLADE_PHASES, build_mixer
     from ..simulation import Simulation, SolverOptions
     if threads:
         import numba
         numba.set_num_threads(int(threads))
-    scn = build_mixer(geometry=geometry, rotation=rotation, re=re, sc=sc, particles=particles,
-                      revolutions=revolutions, scene_file=scene, speed_ratio=speed_ratio,
-                      spin_up_rev=spin_up_revolutions,
-                      **({} if mach is None else {"mach": float(mach)}),
-                      **({} if density_variation is None
-                         else {"density_variation": float(density_variation)}),
-                      # the scene file holds its own hubs, blades and outline
-                      **({} if scene else dict(
-                          hub_separation=hub_separation, outline=outline, fillet=fillet,
-                          phase_left_deg=BLADE_PHASES[blade_phases][0],
-                          phase_right_deg=BLADE_PHASES[blade_phases][1])))
+    scn = case_scene(geometry, rotation, re, sc=sc, particles=particles, revolutions=revolutions,
+                     scene=scene, speed_ratio=speed_ratio, hub_separation=hub_separation,
+                     blade_phases=blade_phases, outline=outline, fillet=fillet,
+                     spin_up_revolutions=spin_up_revolutions, mach=mach,
+                     density_variation=density_variation)
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
                          shifting_form=shifting_form, fickian_a=fickian_a,
                          conservative_diffusion=TRANSPORTS[transport], viscous=viscous,
