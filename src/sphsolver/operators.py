@@ -526,3 +526,39 @@ def implicit_viscous_matrix(nf, start, nbr, a, g, w, scale):
             data[q] *= -scale
         data[p0] += 1.0
     return count, indices, data
+
+
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
+def density_diffusion(nf, start, nbr, rx, ry, r, gx, gy, V, rho, grad_rho):
+    """delta-SPH diffusion sum D_i = sum_j psi_ij . dW_ij V_j [MC2009], [AN2010].
+
+    psi_ij = 2 (rho_j - rho_i) (r_j - r_i) / |r_ij|^2 - (<grad rho>_i + <grad rho>_j),
+    <grad rho> the corrected gradient (eq. 4), which Antuono et al. 2010 use
+    renormalised in the same way.  Boundary particles j >= nf take rho[j]
+    (the wall values the caller puts there) and <grad rho>_i in place of theirs.
+    With dW parallel to r_ij each pair adds nothing for a linear field, and
+    psi_ji . dW_ji = -psi_ij . dW_ij, so sum_i V_i D_i = 0 over fluid-fluid pairs.
+    The continuity equation gains + delta h c0 D_i.  Returns (nf,).
+    """
+    out = np.zeros(nf)
+    for i in nb.prange(nf):
+        gix = grad_rho[i, 0]
+        giy = grad_rho[i, 1]
+        ri = rho[i]
+        s = 0.0
+        for k in range(start[i], start[i + 1]):
+            rr = r[k]
+            inv2 = 1.0 / (rr * rr) if rr > 0.0 else 0.0
+            j = nbr[k]
+            if j < nf:
+                gsx = gix + grad_rho[j, 0]
+                gsy = giy + grad_rho[j, 1]
+            else:
+                gsx = 2.0 * gix
+                gsy = 2.0 * giy
+            c = -2.0 * (rho[j] - ri) * inv2          # r_j - r_i = -r_ij
+            psx = c * rx[k] - gsx
+            psy = c * ry[k] - gsy
+            s += V[j] * (psx * gx[k] + psy * gy[k])
+        out[i] = s
+    return out

@@ -59,6 +59,7 @@ class SolverOptions:
     skin: float = 0.2                  # Verlet skin / h: search only every few steps
     convective_divergence: bool = True  # recoupled: add d_i u_j d_j u_i to eq. 24
     volume_constraint: bool = True     # hold sum m/rho at its initial value (closed domains)
+    density_diffusion: float = 0.0     # delta of delta-SPH [MC2009], [AN2010]; 0: off
     viscous: str = "explicit"          # a key of VISCOUS
     viscous_rtol: float = 1e-10        # implicit: GMRES relative residual
     viscous_theta: float = 1.0         # implicit: 1 backward Euler, 0.5 Crank-Nicolson
@@ -76,6 +77,9 @@ class SolverOptions:
                              f"{', '.join(SHIFTING_FORMS)}")
         if not self.fickian_a > 0.0:
             raise ValueError(f"fickian_a: must be > 0, got {self.fickian_a}")
+        if not self.density_diffusion >= 0.0:
+            raise ValueError(f"density_diffusion: must be >= 0 (delta of delta-SPH, about "
+                             f"0.1; 0 switches it off), got {self.density_diffusion}")
         if self.viscous not in VISCOUS:
             raise ValueError(f"viscous: unknown value {self.viscous!r}; allowed: "
                              f"{', '.join(VISCOUS)}")

@@ -29,12 +29,12 @@ two parts of the update:
 A scheme's :class:`DensityUpdate` lists its terms (each part is summed in list
 order, left to right) and its ``combine``: the standard scheme's explicit
 rho^n (1 - dt R) or the re-coupled scheme's implicit rho^n / (1 + dt (R - dt P)).
-A new term is one function and one entry, e.g. delta-SPH density diffusion
-[MC2009]:
+A new term is one function and one entry, as delta-SPH density diffusion
+[MC2009] is (:func:`density_diffusion`, switched on by the step context's
+``density_diffusion`` = delta > 0):
 
-    def density_diffusion(q):   # -(delta h c0 / rho_i) sum_j psi_ij . grad W_ij V_j
-        ...
-    DENSITY_DIFFUSION = DensityTerm("density_diffusion", RATE, density_diffusion)
+    DENSITY_DIFFUSION = DensityTerm("density_diffusion", RATE, density_diffusion,
+                                    flag="density_diffusion")
     STANDARD_DENSITY = DensityUpdate((VELOCITY_DIVERGENCE, DENSITY_DIFFUSION), explicit_update)
 
 Each step function takes the Simulation's step context ``ctx``
@@ -184,6 +184,26 @@ def pressure_laplacian(q):
     return q.lap_p / q.rho_n
 
 
+def density_diffusion(q):
+    """delta-SPH density diffusion, -(delta h c0 / rho_i) D_i [MC2009], [AN2010]
+    (operators.density_diffusion; SolverOptions.density_diffusion = delta).
+
+    On fluid-wall pairs too: the wall and ghost densities follow the wall
+    pressures of eq. 37 through eq. 15.  Zero for a linear density field, and
+    sum_i V_i D_i = 0 over fluid-fluid pairs (it moves density, it makes none).
+    """
+    ctx, s, nf = q.ctx, q.s, q.ctx.nf
+    nl = ctx.nl
+    p = s.p.copy()
+    _boundary_pressure(ctx, p, s.rho)
+    rho = s.rho.copy()
+    rho[nf:] = ctx.rho0 + (p[nf:] - ctx.p0) / ctx.c0 ** 2
+    grad = op.gradient(nf, nl.start, nl.j, nl.gx, nl.gy, ctx.V, ctx.B, rho[None, :])[0]
+    D = op.density_diffusion(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V,
+                             rho, grad)
+    return -(ctx.density_diffusion * ctx.h * ctx.c0) * D / q.rho_n
+
+
 def convective_correction(q):
     """d_i u_j d_j u_i = (d_x u)^2 + 2 d_y u d_x v + (d_y v)^2 (this project's addition).
 
@@ -245,9 +265,11 @@ VELOCITY_DIVERGENCE = DensityTerm("divergence", RATE, velocity_divergence)
 PRESSURE_LAPLACIAN = DensityTerm("pressure_laplacian", COUPLING, pressure_laplacian)
 CONVECTIVE_CORRECTION = DensityTerm("convective", COUPLING, convective_correction,
                                     flag="convective")
+DENSITY_DIFFUSION = DensityTerm("density_diffusion", RATE, density_diffusion,
+                                flag="density_diffusion")
 
-STANDARD_DENSITY = DensityUpdate((VELOCITY_DIVERGENCE,), explicit_update)
-RECOUPLED_DENSITY = DensityUpdate((VELOCITY_DIVERGENCE, PRESSURE_LAPLACIAN,
+STANDARD_DENSITY = DensityUpdate((VELOCITY_DIVERGENCE, DENSITY_DIFFUSION), explicit_update)
+RECOUPLED_DENSITY = DensityUpdate((VELOCITY_DIVERGENCE, DENSITY_DIFFUSION, PRESSURE_LAPLACIAN,
                                    CONVECTIVE_CORRECTION), recoupled_update)
 DENSITY_UPDATES = {"recoupled": RECOUPLED_DENSITY, "standard": STANDARD_DENSITY}
 
@@ -256,7 +278,7 @@ DENSITY_UPDATES = {"recoupled": RECOUPLED_DENSITY, "standard": STANDARD_DENSITY}
 def step_recoupled(ctx, s, dt, extra=(), conservative=()):
     """Paper eqs. 18-27 [SSF2014], [FM2012].  s: state arrays (u, v, p, rho over all particles).
 
-    Density terms: divergence, pressure_laplacian, convective
+    Density terms: divergence, density_diffusion (if delta > 0), pressure_laplacian, convective
     (RECOUPLED_DENSITY: rho^n / (1 + dt (div V* - dt (lap p / rho + d_i u_j d_j u_i))), eq. 24).
     """
     nf = ctx.nf
@@ -279,7 +301,7 @@ def step_recoupled(ctx, s, dt, extra=(), conservative=()):
 def step_standard(ctx, s, dt, extra=(), conservative=()):
     """Paper eqs. 14-17 [SSF2014, eq. 14].
 
-    Density terms: divergence
+    Density terms: divergence, density_diffusion (if delta > 0)
     (STANDARD_DENSITY: rho^n (1 - dt div V^n), eq. 14).
     """
     _boundary_velocity(ctx, s.u, s.v)

@@ -74,6 +74,8 @@ class _Context:
     p0: float                # background pressure
     # solver options the schemes read
     convective: bool         # recoupled: add d_i u_j d_j u_i to eq. 24 (convective_divergence)
+    h: float = 0.0                  # kernel support radius
+    density_diffusion: float = 0.0  # delta of delta-SPH (schemes.density_diffusion); 0: off
     implicit_viscous: bool = False  # backward Euler viscous predictor (sphsolver.viscous)
     viscous_rtol: float = 1e-10     # its GMRES tolerance
     viscous_theta: float = 1.0      # 1: backward Euler, 0.5: Crank-Nicolson
@@ -298,6 +300,7 @@ class Simulation:
                         bu=bu, bv=bv, bomega=bom, bgax=gax, bgay=gay, bnx=bnx, bny=bny,
                         bdepth=self.bdepth, g=self.g, nu=sc.nu, c0=sc.c0, rho0=sc.rho0,
                         p0=sc.p0, convective=self.opt.convective_divergence,
+                        h=sc.h, density_diffusion=self.opt.density_diffusion,
                         implicit_viscous=self._implicit_now(),
                         viscous_rtol=self.opt.viscous_rtol,
                         viscous_theta=self.opt.viscous_theta,

@@ -71,6 +71,8 @@ def build_parser():
                    help="wall-pressure evaluation for the force (sphsolver.forces)")
     p.add_argument("--max-density-error", type=float, default=0.05,
                    help="watchdog bound on |rho/rho0 - 1| (stops a diverging run), in (0, 1)")
+    p.add_argument("--density-diffusion", type=float, default=0.0, metavar="DELTA",
+                   help="delta of delta-SPH density diffusion, >= 0 (about 0.1; 0: off)")
     p.add_argument("--sample-dt", type=float, default=0.01, help="C_D sampling interval [s]")
     p.add_argument("--motion-file", type=Path, default=None,
                    help="use this Motion_Body.dat instead of the Gaussian fit of the pulse")
@@ -103,6 +105,8 @@ def validate(args):
         bad("--fickian-a", args.fickian_a, "a number > 0")
     if not 0 < args.max_density_error < 1:
         bad("--max-density-error", args.max_density_error, "a number in (0, 1)")
+    if not args.density_diffusion >= 0:
+        bad("--density-diffusion", args.density_diffusion, "a number >= 0")
     if not 0 < args.sample_dt <= args.t_end:
         bad("--sample-dt", args.sample_dt, "a number in (0, --t-end]")
     if args.threads < 1:
@@ -131,6 +135,7 @@ def _run(argv):
                      **{k: v for k, v in (("shifting_form", args.shifting_form),
                                           ("fickian_a", args.fickian_a)) if v is not None},
                      max_density_error=args.max_density_error,
+                     density_diffusion=args.density_diffusion,
                      motion_file=str(args.motion_file) if args.motion_file else None,
                      progress=lambda s: print(s, flush=True), threads=args.threads)
     s6.write(ds, args.output)

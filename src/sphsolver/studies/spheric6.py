@@ -188,7 +188,7 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
              sample_dt=0.01, beta_t=SOLVER["beta_t"], shifting=SOLVER["shifting"],
              shifting_form=SOLVER["shifting_form"], fickian_a=SOLVER["fickian_a"],
              pressure="shepard", motion_file=None, progress=None, progress_every=0.25,
-             threads=None, max_density_error=SOLVER["max_density_error"]):
+             threads=None, max_density_error=SOLVER["max_density_error"], density_diffusion=0.0):
     """Run SPHERIC test 6 and return an xarray Dataset (time series + final snapshot).
 
     The force is evaluated after every time step; each sample k is the mean
@@ -202,6 +202,7 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     progress: callable(str) for progress lines (None: through ``logging``
     every ``progress_every`` of t_end... as the driver reports).
     max_density_error: the watchdog's bound on |rho/rho0 - 1| (SolverOptions).
+    density_diffusion: delta of delta-SPH (SolverOptions; 0: off).
     """
     from ..simulation import Simulation, SolverOptions
     if threads:
@@ -211,7 +212,8 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
                           t_end=max(10.0, t_end + 1.0))
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
                          shifting_form=shifting_form, fickian_a=fickian_a,
-                         max_density_error=max_density_error)
+                         max_density_error=max_density_error,
+                         density_diffusion=density_diffusion)
     sim = Simulation(scene, opts)
     solver_options = {f"option_{k}": v for k, v in sim.options_dict().items()}
     surf = forces.polygon_surface(square_vertices(), scene.dx)
