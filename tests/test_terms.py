@@ -95,13 +95,14 @@ def test_term_list_is_the_documented_one(name):
 
 
 def test_term_lists_and_combinations():
-    assert schemes.STANDARD_DENSITY.names == ("divergence",)
+    assert schemes.STANDARD_DENSITY.names == ("divergence", "density_diffusion")
     assert schemes.STANDARD_DENSITY.combine is schemes.explicit_update
-    assert schemes.RECOUPLED_DENSITY.names == ("divergence", "pressure_laplacian", "convective")
+    assert schemes.RECOUPLED_DENSITY.names == ("divergence", "density_diffusion",
+                                               "pressure_laplacian", "convective")
     assert schemes.RECOUPLED_DENSITY.combine is schemes.recoupled_update
     parts = {t.name: t.part for t in schemes.RECOUPLED_DENSITY.terms}
-    assert parts == {"divergence": schemes.RATE, "pressure_laplacian": schemes.COUPLING,
-                     "convective": schemes.COUPLING}
+    assert parts == {"divergence": schemes.RATE, "density_diffusion": schemes.RATE,
+                     "pressure_laplacian": schemes.COUPLING, "convective": schemes.COUPLING}
 
 
 @pytest.mark.parametrize("update", [schemes.STANDARD_DENSITY, schemes.RECOUPLED_DENSITY])
@@ -166,7 +167,7 @@ def test_pressure_laplacian_of_a_linear_pressure_is_zero():
 # ------------------------------------------------- combination, bit for bit
 def _random_inputs(convective=True, seed=7, n=257):
     rng = np.random.default_rng(seed)
-    ctx = SimpleNamespace(convective=convective)
+    ctx = SimpleNamespace(convective=convective, density_diffusion=0.0)   # delta-SPH off
     gu = rng.normal(size=(n, 2))
     gv = rng.normal(size=(n, 2))
     q = schemes.DensityInputs(ctx, None, 3.7e-4, RHO0 * (1.0 + 0.01 * rng.normal(size=n)),
@@ -207,7 +208,7 @@ def test_a_new_term_is_one_entry():
     update = schemes.DensityUpdate(schemes.STANDARD_DENSITY.terms + (term,),
                                    schemes.explicit_update)
     div = q.grad_u[:, 0] + q.grad_v[:, 1]
-    assert update.names == ("divergence", "test_term")
+    assert update.names == ("divergence", "density_diffusion", "test_term")
     assert np.array_equal(update(q), q.rho_n * (1.0 - q.dt * (div + extra)))
 
 

@@ -278,8 +278,9 @@ DENSITY_UPDATES = {"recoupled": RECOUPLED_DENSITY, "standard": STANDARD_DENSITY}
 def step_recoupled(ctx, s, dt, extra=(), conservative=()):
     """Paper eqs. 18-27 [SSF2014], [FM2012].  s: state arrays (u, v, p, rho over all particles).
 
-    Density terms: divergence, density_diffusion (if delta > 0), pressure_laplacian, convective
-    (RECOUPLED_DENSITY: rho^n / (1 + dt (div V* - dt (lap p / rho + d_i u_j d_j u_i))), eq. 24).
+    Density terms: divergence, density_diffusion, pressure_laplacian, convective
+    (RECOUPLED_DENSITY: rho^n / (1 + dt (div V* - dt (lap p / rho + d_i u_j d_j u_i))), eq. 24;
+    density_diffusion only with SolverOptions.density_diffusion > 0).
     """
     nf = ctx.nf
     _boundary_velocity(ctx, s.u, s.v)
@@ -301,8 +302,9 @@ def step_recoupled(ctx, s, dt, extra=(), conservative=()):
 def step_standard(ctx, s, dt, extra=(), conservative=()):
     """Paper eqs. 14-17 [SSF2014, eq. 14].
 
-    Density terms: divergence, density_diffusion (if delta > 0)
-    (STANDARD_DENSITY: rho^n (1 - dt div V^n), eq. 14).
+    Density terms: divergence, density_diffusion
+    (STANDARD_DENSITY: rho^n (1 - dt div V^n), eq. 14; density_diffusion only with
+    SolverOptions.density_diffusion > 0).
     """
     _boundary_velocity(ctx, s.u, s.v)
     fields = np.stack((s.u, s.v, *extra))
