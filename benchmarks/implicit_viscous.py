@@ -71,7 +71,7 @@ def measure(particles, re, viscous_mode, steps, repeats):
            "steps_per_revolution": steps_per_rev, "s_per_revolution": steps_per_rev * t}
     if parts["calls"]:
         # the solve includes the assembly; per fluid particle and step
-        row.update(assembly_us=1e6 * (parts["assembly"] - 0.0) / calls / sim.nf,
+        row.update(assembly_us=1e6 * parts["assembly"] / calls / sim.nf,
                    implicit_solve_us=1e6 * (parts["solve"] - parts["assembly"]) / calls / sim.nf,
                    gmres_iterations_per_solve=float(np.mean(parts["iterations"])) / 2.0)
     return row

@@ -32,6 +32,8 @@ import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from table import CASE_ORDER, REFERENCE, _scalar, mixing_index_at, package_version  # noqa: E402
+from sphsolver.scenefile import DEFAULT_PHYSICS  # noqa: E402  (on the path: table.py)
+from sphsolver.studies.mixer import DEFAULTS  # noqa: E402
 
 # the numerical parameters a set is defined by, as the NetCDF attributes name them
 PARAMETERS = ("particles", "scheme", "beta_t", "density_variation", "mach", "shifting",
@@ -49,7 +51,6 @@ GOAL_D_PERCENT = 2.0
 
 def _choices(a):
     """The paper's open choices a case file records (files before them: the defaults)."""
-    from sphsolver.studies.mixer import DEFAULTS
     if "transport" not in a and "conservative_diffusion" in a:   # files before the axis
         a = dict(a, transport="conservative" if a["conservative_diffusion"] else "paper")
     out = {k: a.get(k, DEFAULTS[k]) for k in CHOICES}
@@ -60,7 +61,6 @@ def _choices(a):
 
 
 def load(path, revolution):
-    from sphsolver.studies.mixer import DEFAULTS
     with xr.open_dataset(path) as ds:
         a = {k: _scalar(v) for k, v in ds.attrs.items()}
         rev = np.asarray(ds["revolution"].values, float)
@@ -93,8 +93,6 @@ def load(path, revolution):
 
 def default_set(particles, parameters=PARAMETERS):
     """The set key of the study's defaults at ``particles``."""
-    from sphsolver.scenefile import DEFAULT_PHYSICS
-    from sphsolver.studies.mixer import DEFAULTS
     return set_key(dict(DEFAULTS, particles=particles, mach=math.nan,
                         density_variation=DEFAULT_PHYSICS["density_variation"]), parameters)
 

@@ -156,8 +156,9 @@ def mixing_index_at(revolution, mixing_index, target):
 def paper_design(case):
     """Equal blade speeds, hubs L apart, the default blade angles and twin outline
     (files before these attributes: the defaults)."""
-    same = {"speed_ratio": 1.0, "hub_separation": 1.0, "blade_phases": "hv",
-            "outline": "circles", "fillet": 0.1}
+    from sphsolver.studies.mixer import DEFAULTS   # on the path: _sweep_module
+    same = {k: DEFAULTS[k] for k in ("speed_ratio", "hub_separation", "blade_phases",
+                                     "outline", "fillet")}
     for key, value in same.items():
         got = case.get(key, value)
         if isinstance(value, float):
