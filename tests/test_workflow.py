@@ -752,7 +752,8 @@ def test_findings_reads_the_papers_five_claims_off_the_curves():
     assert "co ahead from revolution 8.25 on" in lines[3]
 
 
-@pytest.mark.parametrize("name", ["sensitivity.yaml", "convergence_numerics.yaml"])
+@pytest.mark.parametrize("name", ["sensitivity.yaml", "convergence_numerics.yaml",
+                                  "low_re.yaml"])
 def test_every_case_of_the_study_configs_builds(name):
     """Each case's scene passes the geometry checks (no blades that collide, no gap under
     2 dx) at the config's resolution."""
@@ -767,3 +768,32 @@ def test_every_case_of_the_study_configs_builds(name):
     for case in cases.values():
         sc = case_scene(**{k: v for k, v in case.items() if k in shape})
         assert sc.n_fluid > 0.9 * case["particles"]
+
+
+def test_low_re_script_reports_cost_ratios_and_pe(tmp_path):
+    """Each run's steps and wall time per revolution over its geometry's Re 3.94 case's,
+    Pe = Re Sc, and D read off the curve at revolution 1."""
+    files = []
+    for g, re_value, sc, wall, steps in [("circular", 3.94, 1000.0, 10.0, 1000),
+                                         ("circular", 0.1, 1000.0, 70.0, 4000),
+                                         ("circular", 0.1, 39400.0, 50.0, 4000),
+                                         ("twin", 3.94, 1000.0, 20.0, 1200)]:
+        path = tmp_path / f"{g}-co-re{re_value:g}-sc{sc:g}.nc"
+        write_synthetic_case(path, g, "co", 3.94, revolutions=5.0, wall=wall)
+        _set_attrs(path, re=re_value, sc=sc, steps=steps, mach=0.01, c0_criterion="lubrication",
+                   viscous="auto")
+        files.append(path)
+    out = tmp_path / "out"
+    r = run_script("low_re.py", "--cases", *files, "--out-csv", out / "low_re.csv",
+                   "--out-md", out / "low_re.md", "--out-png", out / "low_re.png")
+    assert r.returncode == 0, r.stdout + r.stderr
+    df = pd.read_csv(out / "low_re.csv").set_index("case")
+    row = df.loc["circular-co-re0.1-sc1000"]
+    assert row["cost_ratio"] == pytest.approx((70.0 / 5) / (10.0 / 5), rel=1e-12)
+    assert row["steps_ratio"] == pytest.approx(4.0, rel=1e-12)
+    assert df.loc["circular-co-re0.1-sc39400", "pe"] == pytest.approx(3940.0, rel=1e-12)
+    assert df.loc["twin-co-re3.94-sc1000", "cost_ratio"] == 1.0
+    # the synthetic curve depends on geometry only (its Re argument is fixed at 3.94)
+    rev, D = write_synthetic_case(tmp_path / "c.nc", "circular", "co", 3.94, revolutions=5.0)
+    assert row["D_rev1"] == pytest.approx(np.interp(1.0, rev, D), rel=1e-12)
+    assert (out / "low_re.png").stat().st_size > 0

@@ -196,3 +196,33 @@ rule validation:
     shell:
         "python workflow/scripts/spheric6_report.py --inputs {input}"
         " --output-dir $(dirname {output.table}) > {log} 2>&1"
+
+
+# The micromixer regime (issue 16): cost and D(revolution) against Re, with
+# config/low_re.yaml (`snakemake --cores 2 low_re --configfile config/low_re.yaml`).
+
+
+rule low_re:
+    input:
+        case_files(),
+    output:
+        csv=report(
+            f"{RESULTS}/low_re.csv",
+            caption="../report/low_re.rst",
+            category="Micromixer regime",
+            labels={"result": "every run (CSV, download)"},
+        ),
+        md=f"{RESULTS}/low_re.md",
+        png=report(
+            f"{RESULTS}/low_re.png",
+            caption="../report/low_re.rst",
+            category="Micromixer regime",
+            labels={"result": "D against revolutions across Re"},
+        ),
+    log:
+        f"{LOGS}/low_re.log",
+    conda:
+        "../envs/sphsolver.yaml"
+    shell:
+        "python workflow/scripts/low_re.py --cases {input}"
+        " --out-csv {output.csv} --out-md {output.md} --out-png {output.png} > {log} 2>&1"
