@@ -4,16 +4,17 @@
 #   - fixed Sc = 1000 (the paper's fluid and dye: a slower rotation at the
 #     same nu and alpha), so the Peclet number Pe = Re Sc falls with Re;
 #   - fixed Pe = 3940 (Sc = 3940 / Re: the Re 3.94 case's Pe), which keeps
-#     the diffusion per revolution and isolates the flow's own Re dependence
-#     (circular co-rotating only at Re 0.01, for its cost).
+#     the diffusion per revolution and isolates the flow's own Re dependence.
+# Re 0.01 runs the circular chamber only, for its cost (about 25 min per case).
 # 800 particles and 5 revolutions, for the cost: at Re 0.01 a revolution
 # takes about 57,000 steps (the acoustic limit, c0 ~ 500 tip speeds), so the
 # issue's 6,200 particles x 15 revolutions would take about a day per case
 # on this machine (README, "The micromixer regime").
 #   snakemake --cores 2 low_re --configfile config/low_re.yaml
 sweep:
-  - {geometry: [circular, twin], rotation: [co], re: [3.94, 1.0, 0.1, 0.01], particles: [800],
+  - {geometry: [circular, twin], rotation: [co], re: [3.94, 1.0, 0.1], particles: [800],
      viscous: [auto]}
+  - {geometry: [circular], rotation: [co], re: [0.01], particles: [800], viscous: [auto]}
   - {geometry: [circular, twin], rotation: [co], re: [1.0], sc: [3940.0], particles: [800],
      viscous: [auto]}
   - {geometry: [circular, twin], rotation: [co], re: [0.1], sc: [39400.0], particles: [800],

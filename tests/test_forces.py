@@ -146,3 +146,37 @@ def test_scene_layout():
     assert pulse_velocity(0.856) == pytest.approx(0.99, abs=1e-3)
     assert m.state(8.0)[2] == pytest.approx(0.999899, abs=1e-5)
     assert m.state(8.0)[0] == pytest.approx(8.97355, abs=1e-3)   # Motion_Body.dat x(8) = 8.9736
+
+
+# ------------------------------------------------------------ pairwise force
+def test_pairwise_force_at_rest_is_zero(setup):
+    _, sim, _ = setup
+    f = forces.pairwise_force(sim, "square")
+    assert (f.fx, f.fy) == (0.0, 0.0)
+
+
+def test_pairwise_force_against_exact_fields(setup):
+    """The pair sums on the fields the surface integral gets exactly (above), at
+    dx = 1/8: within the few per cent their kernel truncation leaves (measured:
+    4.6, 9.7 and 6.5 % here; 3.3, 5.7 and 1.6 % at dx = 1/16)."""
+    sc, sim, _ = setup
+    nf = sim.nf
+    square = sc.bodies[[b.name for b in sc.bodies].index("square")].boundary
+    saved_p, saved_u, saved_g = sim.s.p.copy(), sim.s.u.copy(), sc.g
+    try:
+        sim.s.p[:nf] = sc.p0 + 1.0 * (sim.s.x[:nf] > square.x.max())   # unit p on the back face
+        assert forces.pairwise_force(sim, "square").fx_p == pytest.approx(-1.0, rel=0.06)
+        G = 0.7
+        sc.g = (G, 0.0)
+        sim.s.p[:nf] = sc.p0 + sc.rho0 * G * sim.s.x[:nf]
+        f = forces.pairwise_force(sim, "square")
+        assert f.fx_p == pytest.approx(-sc.rho0 * G * 1.0, rel=0.12)
+        assert abs(f.fy_p) < 1e-10
+        sc.g = (0.0, 0.0)
+        sim.s.p[:nf] = sc.p0
+        gamma = 2.0
+        sim.s.u[:nf] = gamma * (sim.s.y[:nf] - 3.0) * (sim.s.y[:nf] > 3.0)
+        f = forces.pairwise_force(sim, "square")
+        assert f.fx_v == pytest.approx(sc.rho0 * sc.nu * gamma * 1.0, rel=0.08)
+    finally:
+        sim.s.p[:], sim.s.u[:], sc.g = saved_p, saved_u, saved_g

@@ -494,3 +494,71 @@ def test_fused_gradient_laplacian_matches_separate_passes(kind):
     with pytest.raises(ValueError, match="1-4 fields"):
         op.gradient_laplacian(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, s.V, B, Bh,
                               E, np.zeros((5, s.n)), m, rho, np.empty((0, s.n)))
+
+
+# ---------------------------------------------------------------- conditioning bound
+def _bounded(s, limit):
+    nl = s.nl
+    return op.corrections(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.w, nl.gx, nl.gy, s.V,
+                          limit)
+
+
+def _kappa(B):
+    M = B.reshape(-1, 2, 2)
+    sv = np.linalg.svd(M, compute_uv=False)
+    return sv[:, 0] / sv[:, 1]
+
+
+def test_conditioning_bound_leaves_full_supports_untouched_bit_for_bit():
+    s = arrangement("jittered", 0)
+    B0, Bh0, E0, R0 = _bounded(s, np.inf)
+    B, Bh, E, R = _bounded(s, 5.0)
+    m = s.interior
+    assert _kappa(B0[m]).max() < 5.0
+    for a, b in ((B, B0), (Bh, Bh0), (E, E0), (R, R0)):
+        np.testing.assert_array_equal(a[m], b[m])
+
+
+def test_conditioning_bound_blends_b_towards_identity_with_kappa():
+    """B -> (1 - t) B + t I, t = clip((kappa - K) / 3K, 0, 1) (options.CONDITION_LIMIT)."""
+    # a particle whose neighbours lie mostly along one line: an anisotropic support
+    rng = np.random.default_rng(3)
+    h = 0.1
+    x = np.concatenate([[0.5], 0.5 + np.linspace(-0.08, 0.08, 12), 0.5 + rng.uniform(-0.01, 0.01, 3)])
+    y = np.concatenate([[0.5], np.full(12, 0.5), 0.5 + np.array([0.01, -0.008, 0.005])])
+    s = Setup(x, y, h, np.full(x.size, 1e-4))
+    B0, Bh0, _, _ = _bounded(s, np.inf)
+    k0 = _kappa(B0)[0]
+    assert k0 > 5.0, k0
+    for K in (k0 / 2.0, k0 / 1.5, k0 / 5.0):
+        B, _, _, _ = _bounded(s, K)
+        t = min(max((k0 - K) / (3.0 * K), 0.0), 1.0)
+        np.testing.assert_allclose(B[0], (1 - t) * B0[0] + t * np.array([1.0, 0, 0, 1.0]),
+                                   rtol=1e-12, atol=1e-12 * np.abs(B0[0]).max())
+    B, _, _, _ = _bounded(s, k0 / 4.5)       # kappa above 4 K: the uncorrected gradient
+    np.testing.assert_array_equal(B[0], [1.0, 0.0, 0.0, 1.0])
+
+
+def test_conditioning_bound_removes_an_indefinite_laplacian_tensor():
+    """The outermost row of a free edge has B^ with a negative eigenvalue (the Laplacian
+    would be anti-diffusive there): bounded, B^ is the identity and E follows it."""
+    x, y, dx = lattice(30, 0.0, 0)
+    s = Setup(x, y, 2.5 * dx, np.full(x.size, dx * dx))
+    _, Bh0, _, _ = _bounded(s, np.inf)
+    lo = 0.5 * (Bh0[:, 0] + Bh0[:, 2]) - np.sqrt(0.25 * (Bh0[:, 0] - Bh0[:, 2]) ** 2
+                                                  + Bh0[:, 1] ** 2)
+    bad = lo <= 0.0
+    assert bad.sum() > 10 and not bad[s.interior].any()
+    B, Bh, E, _ = _bounded(s, 5.0)
+    np.testing.assert_array_equal(Bh[bad], np.tile([1.0, 0.0, 1.0], (bad.sum(), 1)))
+    nl = s.nl
+    E_of_Bh = op.laplacian_e(s.n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, s.V, Bh)
+    np.testing.assert_allclose(E[bad], E_of_Bh[bad], rtol=1e-12, atol=1e-9 * np.abs(E).max())
+    assert np.all(np.isfinite(B)) and np.all(np.isfinite(E))
+
+
+def test_solver_option_condition_limit_is_checked():
+    from sphsolver.options import SolverOptions
+    with pytest.raises(ValueError, match="condition_limit"):
+        SolverOptions(condition_limit=1.0).validate()
+    assert SolverOptions(condition_limit=np.inf).validate().condition_limit == np.inf

@@ -143,3 +143,53 @@ def boundary_scalar(nf, nb_, start, nbr, w, f):
             s += wk
             sf += f[nbr[k]] * wk
         f[i] = sf / s if s > 0.0 else 0.0
+
+
+@nb.njit(cache=True)
+def wall_clearance(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, ub, vb, u, v, dt, dmin):
+    """Displacement correction that keeps fluid particles at least dmin in front of walls.
+
+    A no-penetration condition on the approach velocity (issue 14; option
+    SolverOptions.wall_clearance = dmin / dx, off by default): for fluid
+    particle f, b is the nearest wall-row particle (depth 0) that f sees and is
+    in front of, h_f = (r_f - r_b) . n_b >= 0 its height over b's wall and
+    w_n = (u_f - U_b) . n_b its normal velocity relative to the wall.  The
+    step's relative normal displacement dt w_n is limited to
+        max(dt w_n, min(0, dmin - h_f)),
+    so that no approach takes f below dmin (a particle already below dmin,
+    e.g. shifted there, stops approaching; none is pushed out).  The fluid
+    velocity is not changed: the correction acts on the position update only,
+    tangential motion and motion away from the wall are untouched, and a
+    particle beside a convex corner (behind the plane of one face) is held only
+    by the face it is in front of.  Returns (dx, dy), zero except where the
+    limit acts, and the number of particles it acted on.  Serial over the
+    wall rows (a few per cent of the pairs), so the result has a fixed order.
+    """
+    best = np.full(nf, np.inf)
+    which = np.full(nf, -1, np.int64)
+    height = np.zeros(nf)
+    for b in range(bnx.size):
+        if bdepth[b] != 0.0:
+            continue
+        i = nf + b
+        for k in range(start[i], start[i + 1]):
+            f = nbr[k]
+            hgt = -(rx[k] * bnx[b] + ry[k] * bny[b])   # r_ij = r_b - r_f
+            if hgt >= 0.0 and r[k] < best[f]:
+                best[f] = r[k]
+                which[f] = b
+                height[f] = hgt
+    dx = np.zeros(nf)
+    dy = np.zeros(nf)
+    acted = 0
+    for f in range(nf):
+        b = which[f]
+        if b < 0:
+            continue
+        step = dt * ((u[f] - ub[b]) * bnx[b] + (v[f] - vb[b]) * bny[b])
+        floor = min(0.0, dmin - height[f])
+        if step < floor:
+            dx[f] = (floor - step) * bnx[b]
+            dy[f] = (floor - step) * bny[b]
+            acted += 1
+    return dx, dy, acted

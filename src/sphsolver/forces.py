@@ -48,6 +48,12 @@ surface integral of a closed face is p L), and in a uniform gradient it is
 ~ h x perimeter x grad p instead of the body's volume x grad p.  So the force
 is evaluated on the surface instead.
 
+The pairwise alternative (:func:`pairwise_force`, issue 14) is kept beside it
+for comparison: the fluid-on-body-particle forces of a conservative momentum
+equation, summed pair by pair over the fluid and the body's wall and ghost
+particles (with the values the solver's boundary conditions give them), i.e.
+the momentum-exchange force of codes whose momentum equation is symmetric.
+
 Drag: D = -F . e with e the direction of motion (+x for test 6), so that a
 body pushing through fluid has D > 0; C_D = D / (0.5 rho0 U^2 L) (eq. 39
 [SSF2014, eq. 39]; the paper writes |F_x|, which would hide the sign).
@@ -428,6 +434,78 @@ def wall_layer_dissipation(sim, body, surface=None, shear="linear"):
         e = body_force(sim, k, surface, elements=True).elements
         tau = -e["traction_v"][:, 0] * e["ny"] + e["traction_v"][:, 1] * e["nx"]
     return float(np.sum(surface.ds * 0.5 * sc.dx * tau * tau) / (sc.rho0 * sc.nu))
+
+
+@nb.njit(cache=True)
+def _pair_sums(nf, start, nbr, rx, ry, r, gx, gy, m, rho, p, u, v, p0, mu, eta2):
+    """Sums over the fluid rows' body entries: pressure and viscous pair forces on the body."""
+    fpx = fpy = fvx = fvy = 0.0
+    for i in range(nf):
+        pi = (p[i] - p0) / (rho[i] * rho[i])
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            if j < nf:
+                continue
+            mm = m[i] * m[j]
+            c = mm * (pi + (p[j] - p0) / (rho[j] * rho[j]))
+            fpx += c * gx[k]
+            fpy += c * gy[k]
+            cv = mm * 2.0 * mu / (rho[i] * rho[j]) * (rx[k] * gx[k] + ry[k] * gy[k]) / (
+                r[k] * r[k] + eta2)
+            fvx -= cv * (u[i] - u[j])
+            fvy -= cv * (v[i] - v[j])
+    return fpx, fpy, fvx, fvy
+
+
+def pairwise_force(sim, body):
+    """Force of the fluid on one body as the sum of its pair forces, at sim.t.
+
+    The pressure part of a symmetric (conservative) momentum equation and the
+    viscous part of Morris et al. 1997 [MFZ1997], as the body's particles
+    exert them on the fluid, reversed:
+        F_p = sum_f sum_b m_f m_b ((p_f - p0) / rho_f^2 + (p_b - p0) / rho_b^2) grad_f W_fb,
+        F_v = -sum_f sum_b m_f m_b 2 mu / (rho_f rho_b) (r_fb . grad_f W_fb)
+              / (r_fb^2 + eta^2) (u_f - u_b),     eta = 0.1 h,
+    with the body's wall and ghost particles placed at sim.t and given the
+    solver's wall pressure (eq. 37), no-slip velocity (eq. 36) and the density
+    of eq. 15.  The gauge p0 drops out for a closed body in a uniform
+    pressure; subtracting it keeps the truncation of the sums from turning
+    the background pressure into a force.  A comparison with
+    :func:`body_force`, not the solver's own momentum balance (module
+    docstring).
+    """
+    from . import boundaries, neighbours
+    sc = sim.scene
+    k = _body_index(sc, body)
+    b = sc.bodies[k]
+    t = sim.t
+    bs = b.boundary
+    bx, by, bu, bv, bax, bay = b.motion.apply(t, bs.x, bs.y)
+    bnx, bny = b.motion.rotate_vectors(t, bs.nx, bs.ny)
+    omega = np.full(bs.x.size, float(b.motion.state(t)[7]))
+    s, nf = sim.s, sim.nf
+    x = np.concatenate([s.x[:nf], bx])
+    y = np.concatenate([s.y[:nf], by])
+    nl = neighbours.build(x, y, sc.h, sc.lo, sc.hi, sc.periodic, nf, bnx, bny, bs.depth)
+    g = np.asarray(sc.g, float)
+    p = np.concatenate([s.p[:nf], np.zeros(bs.x.size)])
+    rho = np.concatenate([s.rho[:nf], np.zeros(bs.x.size)])
+    boundaries.boundary_pressure(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w,
+                                 np.ascontiguousarray(g[0] - bax * np.ones_like(bx)),
+                                 np.ascontiguousarray(g[1] - bay * np.ones_like(bx)),
+                                 p, rho, sc.p0)
+    rho[nf:] = sc.rho0 + (p[nf:] - sc.p0) / sc.c0 ** 2
+    u = np.concatenate([s.u[:nf], np.zeros(bs.x.size)])
+    v = np.concatenate([s.v[:nf], np.zeros(bs.x.size)])
+    boundaries.boundary_velocity(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, bnx, bny, bs.depth,
+                                 np.ascontiguousarray(bu * np.ones_like(bx)),
+                                 np.ascontiguousarray(bv * np.ones_like(bx)), omega, u, v)
+    # the wall row sits on the surface: only its inner half-cell is the body's
+    m = np.concatenate([s.m[:nf], sc.rho0 * sc.dx ** 2 * np.where(bs.depth == 0.0, 0.5, 1.0)])
+    fpx, fpy, fvx, fvy = _pair_sums(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, m,
+                                    rho, p, u, v, float(sc.p0), float(sc.rho0 * sc.nu),
+                                    (0.1 * sc.h) ** 2)
+    return BodyForce(fpx, fpy, fvx, fvy)
 
 
 def drag_coefficients(force, rho=1.0, U=1.0, L=1.0, direction=(1.0, 0.0)):

@@ -17,6 +17,8 @@ falls back to its uncorrected form at that particle.
 """
 
 
+import math
+
 import numba as nb
 import numpy as np
 
@@ -37,7 +39,7 @@ FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 FASTMATH_ORDERED = False
 
 
-def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
+def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V, limit=np.inf):
     """Bonet-Lok matrix B (eq. 6) [BL1999] and Fatehi-Manzari Laplacian tensor B^ (eq. 9) [FM2011].
 
     B_i  = -[ sum_j V_j r_ij (x) dW_ij ]^-1, so that the corrected gradient
@@ -48,13 +50,22 @@ def correction_tensors(nf, start, nbr, rx, ry, r, gx, gy, V):
     (Derived by inserting a quadratic into eq. 8 with the corrected gradient;
     equivalent to paper eq. 9 [SSF2014, eq. 9] up to the index naming.)
     Returns B as (nf, 4) = [B11, B12, B21, B22] and B^ as (nf, 3) = [B11, B12, B22].
+    limit: the conditioning bound of :func:`corrections` (default: none).
     """
-    B, Bh, _, _ = corrections(nf, start, nbr, rx, ry, r, np.zeros_like(r), gx, gy, V)
+    B, Bh, _, _ = corrections(nf, start, nbr, rx, ry, r, np.zeros_like(r), gx, gy, V, limit)
     return B, Bh
 
 
+@nb.njit(cache=True, inline="always")
+def _blend_weight(value, limit):
+    """0 up to limit, 1 from 4 limit on, linear in between (the conditioning bound)."""
+    if not value > limit:
+        return 0.0
+    return min((value - limit) / (3.0 * limit), 1.0)
+
+
 @nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
-def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V):
+def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V, limit=np.inf):
     """B and B^ of :func:`correction_tensors`, E_i = sum_j c_ij e_ij and the
     shifting vector R_i = sum_j V_j r_ij W_ij (eq. 29, see :mod:`.shifting`).
     [BL1999], [FM2011], [SSF2014, eq. 29]
@@ -64,6 +75,12 @@ def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V):
     :func:`gradient_laplacian` compute the Laplacian in the gradient's pass.
     One pass over the pairs with scalar accumulators; the symmetric parts of
     the (a, b) index pairs are summed directly (B^ is symmetric).
+
+    limit: the conditioning bound K (the solver passes SolverOptions.condition_limit,
+    see options.CONDITION_LIMIT; default inf: none): B -> (1 - t) B + t I
+    with t = clip((kappa(B) - K) / 3K, 0, 1), and B^ likewise with its largest
+    eigenvalue in place of kappa (t = 1 where B^ is not positive definite);
+    E follows the bounded B^.  Where t = 0 nothing changes, bit for bit.
     """
     B = np.empty((nf, 4))
     Bh = np.empty((nf, 3))
@@ -135,6 +152,18 @@ def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V):
             b22 = -m11 / det
         else:
             b11, b12, b21, b22 = 1.0, 0.0, 0.0, 1.0
+        # condition number of B from its singular values (2x2, closed form)
+        fro = b11 * b11 + b12 * b12 + b21 * b21 + b22 * b22
+        detb = b11 * b22 - b12 * b21
+        disc = math.sqrt(max(fro * fro - 4.0 * detb * detb, 0.0))
+        smin2 = 0.5 * (fro - disc)
+        kappa = math.sqrt(0.5 * (fro + disc) / smin2) if smin2 > 0.0 else math.inf
+        t = _blend_weight(kappa, limit)
+        if t > 0.0:
+            b11 = (1.0 - t) * b11 + t
+            b12 = (1.0 - t) * b12
+            b21 = (1.0 - t) * b21
+            b22 = (1.0 - t) * b22 + t
         B[i, 0] = b11
         B[i, 1] = b12
         B[i, 2] = b21
@@ -170,6 +199,16 @@ def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V):
                    + r1 * (a21 * a32 - a22 * a31)) / d3
         else:
             h11, h12, h22 = 1.0, 0.0, 1.0
+        # eigenvalues of the symmetric B^
+        mid = 0.5 * (h11 + h22)
+        rad = math.sqrt(0.25 * (h11 - h22) * (h11 - h22) + h12 * h12)
+        t = _blend_weight(mid + rad, limit)
+        if mid - rad <= 0.0 and limit < math.inf:
+            t = 1.0
+        if t > 0.0:
+            h11 = (1.0 - t) * h11 + t
+            h12 = (1.0 - t) * h12
+            h22 = (1.0 - t) * h22 + t
         Bh[i, 0] = h11
         Bh[i, 1] = h12
         Bh[i, 2] = h22

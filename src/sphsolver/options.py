@@ -36,6 +36,20 @@ TRANSPORTS = {
     "paper": False,         # eq. 8 [FM2011] and the Taylor correction of eq. 34, as printed
 }
 
+# Conditioning bound of the corrections (SolverOptions.condition_limit = K;
+# operators.corrections): B is blended towards
+# the identity (the uncorrected gradient) as its condition number kappa(B)
+# grows from K to 4 K, and B^ towards the identity (the uncorrected
+# Laplacian) as its largest eigenvalue grows from K to 4 K, or fully where B^
+# is not positive definite (the Laplacian would be anti-diffusive in one
+# direction).  Measured in full runs (6,200-particle mixers, 1,500 steps each;
+# SPHERIC test 6 at 9,604 particles to t = 1.3 s): kappa(B) <= 3.4 and the
+# eigenvalues of B^ in [0.30, 3.6], so K = 5 leaves every such particle
+# untouched, bit for bit; a particle beside a blade tip with 15 neighbours had
+# |B^| 100-250 times normal and its density error grew from 4 % to 1,530 % in
+# 12 steps (issue 14).  K = inf: no bound.
+CONDITION_LIMIT = 5.0
+
 
 def shifting_form_of(attrs):
     """The shifting form a result file's attributes record (files from before the
@@ -63,6 +77,9 @@ class SolverOptions:
     viscous: str = "explicit"          # a key of VISCOUS
     viscous_rtol: float = 1e-10        # implicit: GMRES relative residual
     viscous_theta: float = 1.0         # implicit: 1 backward Euler, 0.5 Crank-Nicolson
+    condition_limit: float = CONDITION_LIMIT  # bound on the corrections' conditioning; inf: none
+    wall_clearance: float = 0.0        # no-penetration: fluid kept >= this x dx in front of
+    #                                    walls (boundaries.wall_clearance); 0: off
 
     def validate(self):
         if self.scheme not in SCHEMES:
@@ -88,6 +105,13 @@ class SolverOptions:
                              f"1 backward Euler), got {self.viscous_theta}")
         if not 0.0 < self.viscous_rtol < 1.0:
             raise ValueError(f"viscous_rtol: must be in (0, 1), got {self.viscous_rtol}")
+        if not self.condition_limit > 1.0:
+            raise ValueError(f"condition_limit: must be > 1 (the condition number of B and "
+                             f"the eigenvalues of B^ are about 1 in a full support; inf: no "
+                             f"bound), got {self.condition_limit}")
+        if not 0.0 <= self.wall_clearance < 0.5:
+            raise ValueError(f"wall_clearance: must be in [0, 0.5) (a fraction of dx; the "
+                             f"first fluid row sits at dx / 2; 0: off), got {self.wall_clearance}")
         if not self.max_density_error > 0.0:
             raise ValueError(f"max_density_error: must be > 0, got {self.max_density_error}")
         return self

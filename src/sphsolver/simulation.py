@@ -15,7 +15,7 @@ import numpy as np
 from . import neighbours
 from . import operators as op
 from . import schemes
-from .boundaries import boundary_scalar
+from .boundaries import boundary_scalar, wall_clearance
 from .motion import Fixed
 from .options import SolverOptions  # noqa: F401  (re-exported: sphsolver.simulation.SolverOptions)
 from .kernel import wendland_w
@@ -197,6 +197,7 @@ class Simulation:
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
         self._nl = None  # last neighbour list
         self._preconditioner = Preconditioner()   # implicit viscous step
+        self.clearance_acted = 0   # particle-steps the wall clearance limited (diagnostic)
         # placed state of the boundary particles; bodies at rest are placed once
         self._bstate = np.zeros((9, nbnd))
         self._placed = False
@@ -287,7 +288,7 @@ class Simulation:
         V[nf:] = s.m[nf:] / self.scene.rho0
         if self.opt.corrected:
             B, Bh, E, R = op.corrections(nf, nl.start, nl.j, nl.rx, nl.ry,
-                                         nl.r, nl.w, nl.gx, nl.gy, V)
+                                         nl.r, nl.w, nl.gx, nl.gy, V, self.opt.condition_limit)
         else:
             B = op.identity_B(nf)
             Bh = np.zeros((nf, 3))
@@ -342,6 +343,8 @@ class Simulation:
             s.C[:nf] += dt * (sc.alpha * lapC)
         s.x[:nf] += dt * u
         s.y[:nf] += dt * v
+        if self.opt.wall_clearance > 0.0 and self.nb:
+            self._hold_clearance(ctx, dt, u, v)
         if self.opt.shifting > 0.0:
             none = np.empty(0)
             apply_shift(self._shift(ctx, dt, u, v), s.x[:nf], s.y[:nf], s.u[:nf], s.v[:nf],
@@ -387,6 +390,17 @@ class Simulation:
         sc = self.scene
         _rescale_volume(self.nf, self.s.m, self.s.rho, self.s.p, self._volume0, sc.p0, sc.c0,
                         sc.rho0)
+
+    def _hold_clearance(self, ctx, dt, u, v):
+        """No approach below wall_clearance x dx of a wall (boundaries.wall_clearance)."""
+        nl = ctx.nl
+        dx, dy, acted = wall_clearance(self.nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, ctx.bnx,
+                                       ctx.bny, ctx.bdepth, ctx.bu, ctx.bv, u, v, dt,
+                                       self.opt.wall_clearance * self.scene.dx)
+        if acted:
+            self.s.x[:self.nf] += dx
+            self.s.y[:self.nf] += dy
+        self.clearance_acted += acted
 
     def _wrap(self):
         s, nf = self.s, self.nf

@@ -73,6 +73,12 @@ def build_parser():
                    help="watchdog bound on |rho/rho0 - 1| (stops a diverging run), in (0, 1)")
     p.add_argument("--density-diffusion", type=float, default=0.0, metavar="DELTA",
                    help="delta of delta-SPH density diffusion, >= 0 (about 0.1; 0: off)")
+    p.add_argument("--wall-clearance", type=float, default=0.0, metavar="FRACTION",
+                   help="no-penetration: keep fluid at least this x dx in front of walls, "
+                        "in [0, 0.5) (0: off)")
+    p.add_argument("--force", choices=["surface", "pairwise"], default="surface",
+                   help="force on the square: surface stress (eqs. 39-41) or the sum of the "
+                        "fluid-on-body-particle pair forces")
     p.add_argument("--sample-dt", type=float, default=0.01, help="C_D sampling interval [s]")
     p.add_argument("--motion-file", type=Path, default=None,
                    help="use this Motion_Body.dat instead of the Gaussian fit of the pulse")
@@ -107,6 +113,8 @@ def validate(args):
         bad("--max-density-error", args.max_density_error, "a number in (0, 1)")
     if not args.density_diffusion >= 0:
         bad("--density-diffusion", args.density_diffusion, "a number >= 0")
+    if not 0 <= args.wall_clearance < 0.5:
+        bad("--wall-clearance", args.wall_clearance, "a number in [0, 0.5)")
     if not 0 < args.sample_dt <= args.t_end:
         bad("--sample-dt", args.sample_dt, "a number in (0, --t-end]")
     if args.threads < 1:
@@ -136,6 +144,8 @@ def _run(argv):
                                           ("fickian_a", args.fickian_a)) if v is not None},
                      max_density_error=args.max_density_error,
                      density_diffusion=args.density_diffusion,
+                     wall_clearance=args.wall_clearance,
+                     force=args.force,
                      motion_file=str(args.motion_file) if args.motion_file else None,
                      progress=lambda s: print(s, flush=True), threads=args.threads)
     s6.write(ds, args.output)

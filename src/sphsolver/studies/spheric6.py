@@ -162,11 +162,18 @@ def metrics(ds, ref, window=WINDOW):
 
 
 # --------------------------------------------------------------------------- running
-def _coefficients(sim, surf, pressure):
+FORCE_METHODS = {
+    "surface": "surface stress on wall-row elements (sphsolver.forces.body_force, eqs. 39-41)",
+    "pairwise": "sum of fluid-on-body-particle pair forces (sphsolver.forces.pairwise_force)",
+}
+
+
+def _coefficients(sim, surf, pressure, force="surface"):
     """(C_D pressure, C_D viscous, C_L) of the force body at sim.t."""
     sc = sim.scene
     k = forces.force_bodies(sc)[0]
-    f = forces.body_force(sim, k, surf, pressure=pressure)
+    f = (forces.pairwise_force(sim, k) if force == "pairwise"
+         else forces.body_force(sim, k, surf, pressure=pressure))
     u_max, L = sc.params["u_max"], sc.params["L"]
     cp, cv, _ = forces.drag_coefficients(f, sc.rho0, u_max, L)
     return np.array([cp, cv, f.fy / (0.5 * sc.rho0 * u_max ** 2 * L)])
@@ -188,7 +195,8 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
              sample_dt=0.01, beta_t=SOLVER["beta_t"], shifting=SOLVER["shifting"],
              shifting_form=SOLVER["shifting_form"], fickian_a=SOLVER["fickian_a"],
              pressure="shepard", motion_file=None, progress=None, progress_every=0.25,
-             threads=None, max_density_error=SOLVER["max_density_error"], density_diffusion=0.0):
+             threads=None, max_density_error=SOLVER["max_density_error"], density_diffusion=0.0,
+             wall_clearance=0.0, force="surface"):
     """Run SPHERIC test 6 and return an xarray Dataset (time series + final snapshot).
 
     The force is evaluated after every time step; each sample k is the mean
@@ -203,8 +211,12 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     every ``progress_every`` of t_end... as the driver reports).
     max_density_error: the watchdog's bound on |rho/rho0 - 1| (SolverOptions).
     density_diffusion: delta of delta-SPH (SolverOptions; 0: off).
+    wall_clearance: no-penetration clearance / dx (SolverOptions; 0: off).
+    force: a key of FORCE_METHODS (how the force on the square is evaluated).
     """
     from ..simulation import Simulation, SolverOptions
+    if force not in FORCE_METHODS:
+        raise ValueError(f"force: unknown value {force!r}; allowed: {', '.join(FORCE_METHODS)}")
     if threads:
         import numba
         numba.set_num_threads(int(threads))
@@ -213,7 +225,7 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
                          shifting_form=shifting_form, fickian_a=fickian_a,
                          max_density_error=max_density_error,
-                         density_diffusion=density_diffusion)
+                         density_diffusion=density_diffusion, wall_clearance=wall_clearance)
     sim = Simulation(scene, opts)
     solver_options = {f"option_{k}": v for k, v in sim.options_dict().items()}
     surf = forces.polygon_surface(square_vertices(), scene.dx)
@@ -223,7 +235,7 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     def advance(sim, k, tk):
         """Step through sample k's interval, accumulating the dt-weighted coefficients."""
         if k == 0:
-            c = _coefficients(sim, surf, pressure)
+            c = _coefficients(sim, surf, pressure, force)
             interval.update(t=0.0, coef=c, inst=c)
             return
         edges = (tk, min((k + 0.5) * sample_dt, t_end)) if k < nsample else (t_end,)
@@ -231,7 +243,7 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
 
         def accumulate(sim):
             nonlocal acc, tw, wsum
-            c = _coefficients(sim, surf, pressure)
+            c = _coefficients(sim, surf, pressure, force)
             acc += sim.dt * c
             tw += sim.dt * sim.t
             wsum += sim.dt
@@ -239,7 +251,7 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
         for edge in edges:
             sim.run_until(edge, callback=accumulate)
             if inst is None:
-                inst = _coefficients(sim, surf, pressure)
+                inst = _coefficients(sim, surf, pressure, force)
         interval.update(t=tw / wsum, coef=acc / wsum, inst=inst)
 
     def measure(sim, k):
@@ -265,11 +277,11 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     params.update(scheme=scheme, t_end=float(t_end), sample_dt=float(sample_dt),
                   beta_t=float(beta_t), shifting=float(shifting), shifting_form=shifting_form,
                   fickian_a=float(fickian_a), pressure_evaluation=pressure,
-                  force_method="surface stress on wall-row elements (sphsolver.forces), "
-                               "mean over each sampling interval",
+                  force_method=f"{FORCE_METHODS[force]}, mean over each sampling interval",
                   reynolds_number=float(re))
     params.update(solver_options)
     info = dict(steps=int(sim.nstep), wall_time_s=float(out.wall_time_s), status=out.status,
+                clearance_acted=int(sim.clearance_acted),
                 numba_threads=_threads(), t_final=float(sim.t), **io.provenance())
     return _dataset(out.series, f, params, info)
 
