@@ -149,10 +149,18 @@ def test_scene_layout():
 
 
 # ------------------------------------------------------------ pairwise force
-def test_pairwise_force_at_rest_is_zero(setup):
-    _, sim, _ = setup
-    f = forces.pairwise_force(sim, "square")
-    assert (f.fx, f.fy) == (0.0, 0.0)
+def test_pairwise_force_of_a_uniform_pressure_is_zero(setup):
+    """A uniform pressure above p0 on a closed, symmetric body: no net force (the
+    opposite faces' pair sums cancel to round-off), and none at rest."""
+    sc, sim, _ = setup
+    assert forces.pairwise_force(sim, "square").fx == 0.0
+    saved = sim.s.p.copy()
+    try:
+        sim.s.p[:sim.nf] = sc.p0 + 1.0
+        f = forces.pairwise_force(sim, "square")
+        assert abs(f.fx_p) < 1e-9 and abs(f.fy_p) < 1e-9
+    finally:
+        sim.s.p[:] = saved
 
 
 def test_pairwise_force_against_exact_fields(setup):

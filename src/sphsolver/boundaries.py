@@ -161,7 +161,10 @@ def wall_clearance(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, ub, vb, u, v, dt
     velocity is not changed: the correction acts on the position update only,
     tangential motion and motion away from the wall are untouched, and a
     particle beside a convex corner (behind the plane of one face) is held only
-    by the face it is in front of.  Returns (dx, dy), zero except where the
+    by the face it is in front of.  In a concave corner only the nearest
+    face's approach is limited (the other face's is not, so there a particle
+    can still reach that face; the watchdog's crossed-wall test still sees it).
+    Returns (dx, dy), zero except where the
     limit acts, and the number of particles it acted on.  Serial over the
     wall rows (a few per cent of the pairs), so the result has a fixed order.
     """

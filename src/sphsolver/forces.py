@@ -468,7 +468,9 @@ def pairwise_force(sim, body):
               / (r_fb^2 + eta^2) (u_f - u_b),     eta = 0.1 h,
     with the body's wall and ghost particles placed at sim.t and given the
     solver's wall pressure (eq. 37), no-slip velocity (eq. 36) and the density
-    of eq. 15.  The gauge p0 drops out for a closed body in a uniform
+    of eq. 15.  m_b = rho0 dx^2, halved for the wall row: it sits on the
+    surface, so only its inner half-cell is body (with the full mass the unit
+    pressure on one face of the test square reads 1.67 instead of 1).  The gauge p0 drops out for a closed body in a uniform
     pressure; subtracting it keeps the truncation of the sums from turning
     the background pressure into a force.  A comparison with
     :func:`body_force`, not the solver's own momentum balance (module

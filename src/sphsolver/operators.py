@@ -76,11 +76,12 @@ def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V, limit=np.inf):
     One pass over the pairs with scalar accumulators; the symmetric parts of
     the (a, b) index pairs are summed directly (B^ is symmetric).
 
-    limit: the conditioning bound K (the solver passes SolverOptions.condition_limit,
-    see options.CONDITION_LIMIT; default inf: none): B -> (1 - t) B + t I
+    limit: the conditioning bound K > 1 (the solver passes SolverOptions.condition_limit,
+    which is validated there; see options.CONDITION_LIMIT; default inf: none): B -> (1 - t) B + t I
     with t = clip((kappa(B) - K) / 3K, 0, 1), and B^ likewise with its largest
     eigenvalue in place of kappa (t = 1 where B^ is not positive definite);
-    E follows the bounded B^.  Where t = 0 nothing changes, bit for bit.
+    B^ is solved with the bounded B, and E follows the bounded B^.  Where
+    t = 0 nothing changes, bit for bit.
     """
     B = np.empty((nf, 4))
     Bh = np.empty((nf, 3))
@@ -156,8 +157,8 @@ def corrections(nf, start, nbr, rx, ry, r, w, gx, gy, V, limit=np.inf):
         fro = b11 * b11 + b12 * b12 + b21 * b21 + b22 * b22
         detb = b11 * b22 - b12 * b21
         disc = math.sqrt(max(fro * fro - 4.0 * detb * detb, 0.0))
-        smin2 = 0.5 * (fro - disc)
-        kappa = math.sqrt(0.5 * (fro + disc) / smin2) if smin2 > 0.0 else math.inf
+        # sigma_max^2 = (fro + disc) / 2 and sigma_max sigma_min = |det B|
+        kappa = 0.5 * (fro + disc) / abs(detb) if detb != 0.0 else math.inf
         t = _blend_weight(kappa, limit)
         if t > 0.0:
             b11 = (1.0 - t) * b11 + t

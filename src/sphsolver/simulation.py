@@ -493,6 +493,7 @@ class Simulation:
         d["boundary_p"] = s.p[nf:].copy()
         # the body speed of the last step enters the next stable_dt (eq. 28)
         d["body_speed"] = np.float64(self._body_speed())
+        d["clearance_acted"] = np.int64(self.clearance_acted)
         d.update(self.search.state())
         return d
 
@@ -510,6 +511,7 @@ class Simulation:
         self.nstep = int(d["nstep"])
         self.dt = float(d["dt"])
         self._bspeed = float(d.get("body_speed", 0.0))
+        self.clearance_acted = int(d.get("clearance_acted", 0))
         self.search.set_state(d)
 
     def options_dict(self):

@@ -6,8 +6,9 @@
 
 One row per case: Re, Sc, Pe = Re Sc, the Mach number and the sound-speed
 criterion that set it, whether the viscous step ran implicit, steps and wall
-time per revolution and their ratio to the same geometry's Re 3.94 case at
-the same Sc, and D at revolutions 1, 2 and the last one.  The figure has one
+time per revolution and their ratio to the same geometry's Re 3.94, Sc 1000
+case (the reference of both series: its Pe, 3940, is the fixed-Pe series'),
+and D at revolutions 1, 2 and the last one.  The figure has one
 panel per geometry: D against revolutions, solid at Sc 1000 and dashed at
 fixed Pe.
 """

@@ -282,6 +282,8 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
                   mach=float(scn.params["mach"]), c0_criterion=scn.params["c0_criterion"],
                   density_variation=float(scn.params["density_variation"]))
     params.update({"scene_" + k: v for k, v in scn.params.items()})
+    # every solver option that ran (condition_limit, skin, ...), as SPHERIC 6 records them
+    params.update({f"option_{k}": v for k, v in sim.options_dict().items()})
     snaps = _Snapshots(len(snap_revs), scn.n_fluid)
     n_samples = int(round(revolutions * samples_per_revolution))
 
