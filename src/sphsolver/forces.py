@@ -485,28 +485,34 @@ def pairwise_force(sim, body):
     bx, by, bu, bv, bax, bay = b.motion.apply(t, bs.x, bs.y)
     bnx, bny = b.motion.rotate_vectors(t, bs.nx, bs.ny)
     omega = np.full(bs.x.size, float(b.motion.state(t)[7]))
-    s, nf = sim.s, sim.nf
-    x = np.concatenate([s.x[:nf], bx])
-    y = np.concatenate([s.y[:nf], by])
-    nl = neighbours.build(x, y, sc.h, sc.lo, sc.hi, sc.periodic, nf, bnx, bny, bs.depth)
+    s = sim.s
+    h = sc.h
+    # the fluid near the body only (bounding box of its particles + h), as body_force
+    fx, fy = s.x[:sim.nf], s.y[:sim.nf]
+    idx = np.nonzero((fx > bx.min() - h) & (fx < bx.max() + h) & (fy > by.min() - h)
+                     & (fy < by.max() + h))[0]
+    nf = idx.size
+    x = np.concatenate([fx[idx], bx])
+    y = np.concatenate([fy[idx], by])
+    nl = neighbours.build(x, y, h, sc.lo, sc.hi, sc.periodic, nf, bnx, bny, bs.depth)
     g = np.asarray(sc.g, float)
-    p = np.concatenate([s.p[:nf], np.zeros(bs.x.size)])
-    rho = np.concatenate([s.rho[:nf], np.zeros(bs.x.size)])
+    p = np.concatenate([s.p[idx], np.zeros(bs.x.size)])
+    rho = np.concatenate([s.rho[idx], np.zeros(bs.x.size)])
     boundaries.boundary_pressure(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w,
                                  np.ascontiguousarray(g[0] - bax * np.ones_like(bx)),
                                  np.ascontiguousarray(g[1] - bay * np.ones_like(bx)),
                                  p, rho, sc.p0)
     rho[nf:] = sc.rho0 + (p[nf:] - sc.p0) / sc.c0 ** 2
-    u = np.concatenate([s.u[:nf], np.zeros(bs.x.size)])
-    v = np.concatenate([s.v[:nf], np.zeros(bs.x.size)])
+    u = np.concatenate([s.u[idx], np.zeros(bs.x.size)])
+    v = np.concatenate([s.v[idx], np.zeros(bs.x.size)])
     boundaries.boundary_velocity(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, bnx, bny, bs.depth,
                                  np.ascontiguousarray(bu * np.ones_like(bx)),
                                  np.ascontiguousarray(bv * np.ones_like(bx)), omega, u, v)
     # the wall row sits on the surface: only its inner half-cell is the body's
-    m = np.concatenate([s.m[:nf], sc.rho0 * sc.dx ** 2 * np.where(bs.depth == 0.0, 0.5, 1.0)])
+    m = np.concatenate([s.m[idx], sc.rho0 * sc.dx ** 2 * np.where(bs.depth == 0.0, 0.5, 1.0)])
     fpx, fpy, fvx, fvy = _pair_sums(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, m,
                                     rho, p, u, v, float(sc.p0), float(sc.rho0 * sc.nu),
-                                    (0.1 * sc.h) ** 2)
+                                    (0.1 * h) ** 2)
     return BodyForce(fpx, fpy, fvx, fvy)
 
 
