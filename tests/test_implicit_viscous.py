@@ -153,7 +153,7 @@ def test_a_solve_that_does_not_converge_stops_the_run(monkeypatch):
 
 
 def test_bad_viscous_option_names_the_allowed_values():
-    with pytest.raises(ValueError, match="allowed: explicit, implicit, auto"):
+    with pytest.raises(ValueError, match="allowed: explicit, implicit, rkc, auto"):
         SolverOptions(viscous="implicitly").validate()
     with pytest.raises(ValueError, match="viscous_theta"):
         SolverOptions(viscous_theta=0.3).validate()

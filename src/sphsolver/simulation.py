@@ -19,7 +19,7 @@ from .boundaries import boundary_scalar, wall_clearance
 from .motion import Fixed
 from .options import SolverOptions  # noqa: F401  (re-exported: sphsolver.simulation.SolverOptions)
 from .kernel import wendland_w
-from .viscous import Preconditioner, ViscousSolveFailed
+from .viscous import RADIUS_EVERY, Preconditioner, SpectralRadius, ViscousSolveFailed
 from .shifting import ANTI_CLUMPING, apply_shift, concentration_gradient, shift_vector
 
 
@@ -81,6 +81,8 @@ class _Context:
     viscous_theta: float = 1.0      # 1: backward Euler, 0.5: Crank-Nicolson
     viscous_preconditioner: object = None  # its viscous.Preconditioner, kept by the Simulation
     viscous_refresh: bool = True    # refactorise it this step (particles re-ordered)
+    chebyshev: object = None        # viscous.SpectralRadius: the RKC viscous predictor; None: not it
+    chebyshev_refresh: bool = True  # re-estimate its spectral radius this step
 
 
 @nb.njit(cache=True)
@@ -197,6 +199,7 @@ class Simulation:
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
         self._nl = None  # last neighbour list
         self._preconditioner = Preconditioner()   # implicit viscous step
+        self._radius = SpectralRadius()            # RKC viscous step
         self.clearance_acted = 0   # particle-steps the wall clearance limited (diagnostic)
         # placed state of the boundary particles; bodies at rest are placed once
         self._bstate = np.zeros((9, nbnd))
@@ -254,11 +257,11 @@ class Simulation:
         if sc.has_concentration and sc.alpha > 0:
             lim.append(d * d / sc.alpha)
         viscous = d * d / sc.nu if sc.nu > 0 else math.inf
-        # the implicit viscous step has no viscous limit; auto takes it where
-        # that limit would be the smallest
+        # the implicit and the RKC viscous steps have no viscous limit; auto
+        # takes the implicit one where that limit would be the smallest
         self._implicit = self.opt.viscous == "implicit" or (
             self.opt.viscous == "auto" and viscous < min(lim))
-        if not self._implicit:
+        if not (self._implicit or self.opt.viscous == "rkc"):
             lim.append(viscous)
         return self.opt.beta_t * min(lim)
 
@@ -306,7 +309,9 @@ class Simulation:
                         viscous_rtol=self.opt.viscous_rtol,
                         viscous_theta=self.opt.viscous_theta,
                         viscous_preconditioner=self._preconditioner,
-                        viscous_refresh=self.nstep % self.opt.reorder_every == 0)
+                        viscous_refresh=self.nstep % self.opt.reorder_every == 0,
+                        chebyshev=self._radius if self.opt.viscous == "rkc" else None,
+                        chebyshev_refresh=self.nstep % RADIUS_EVERY == 0)
 
     def _concentration_boundary(self, ctx):
         """Wall and ghost C from the fluid: insulated walls, dC/dn = 0 (eq. 35)."""
@@ -494,6 +499,8 @@ class Simulation:
         # the body speed of the last step enters the next stable_dt (eq. 28)
         d["body_speed"] = np.float64(self._body_speed())
         d["clearance_acted"] = np.int64(self.clearance_acted)
+        if self._radius.value is not None:   # RKC: its stage count follows this estimate
+            d["rkc_spectral_radius"] = np.float64(self._radius.value)
         d.update(self.search.state())
         return d
 
@@ -512,6 +519,8 @@ class Simulation:
         self.dt = float(d["dt"])
         self._bspeed = float(d.get("body_speed", 0.0))
         self.clearance_acted = int(d.get("clearance_acted", 0))
+        if "rkc_spectral_radius" in d:
+            self._radius.value = float(d["rkc_spectral_radius"])
         self.search.set_state(d)
 
     def options_dict(self):

@@ -1,4 +1,4 @@
-"""Implicit viscous step: backward Euler on the corrected Laplacian (eq. 8).
+"""Viscous steps without the viscous limit: backward Euler, and Runge-Kutta-Chebyshev.
 
 The explicit predictor V* = V^n + dt (g + nu L V^n) (eqs. 20-21) is stable only
 for dt <= beta_t dx^2 / nu (eq. 28), which at low Re costs far more steps than
@@ -24,7 +24,16 @@ does not converge raises :class:`ViscousSolveFailed` (the simulation's
 watchdog turns it into SimulationDiverged).  Because the preconditioner is
 reused, a run resumed from a checkpoint agrees with an uninterrupted one to
 the solver tolerance, not bit for bit.
+
+The second way (SolverOptions(viscous="rkc"), :func:`rkc_update`) stays
+explicit: s Runge-Kutta-Chebyshev stages [VHS1980], [SSV1998], each one
+evaluation of the Laplacian with its walls, are stable for dt up to
+beta(s) / (nu rho(L)), beta(s) ~ 2 s^2, so s grows only as the square root of
+the step over the explicit limit.  No matrix, no solve, no tolerance; it
+resumes bit for bit (the spectral-radius estimate is in the checkpoint).
 """
+
+from dataclasses import replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -139,3 +148,159 @@ def implicit_update(ctx, s, dt, rtol, theta=1.0, lap=None, preconditioner=None,
         out.append(x)
         iters.append(count[0])
     return out[0], out[1], {"iterations_u": iters[0], "iterations_v": iters[1]}
+
+
+# ----------------------------------------------------- Runge-Kutta-Chebyshev
+# First-order damped Runge-Kutta-Chebyshev [VHS1980], [SSV1998]: s explicit
+# stages of dV/dt = g + nu L V (walls of eq. 36 at t^n, as the explicit
+# predictor has them) whose stability interval [-beta(s), 0] grows as
+# beta ~ (2 - 4 eps / 3) s^2, so a step dt needs s ~ sqrt(dt nu rho(L) / 2)
+# Laplacian evaluations instead of dt / (beta_t dx^2 / nu) explicit steps.
+# L is the Fatehi-Manzari Laplacian of eq. 8; its spectrum is real and
+# negative to the precision of eigs in the mixer (largest |lambda| dx^2 =
+# 4.13, Gershgorin bound 5.9: measured at Re 0.01 with 6,200 particles), so a
+# small damping eps suffices.  s = 1 is the explicit predictor itself.
+RKC_DAMPING = 0.05
+# ... and at most this much where the stages have slack (damping_for)
+RKC_MAX_DAMPING = 1.0
+# the stages cover RKC_SAFETY x dt nu rho, rho estimated by power iteration:
+# the estimate approaches rho from below and the particles move until its
+# next refresh
+RKC_SAFETY = 1.25
+POWER_ITERATIONS = 20
+# steps between two estimates (20 power iterations cost about 20 stages; the
+# estimate moved by < 1 % over a revolution of the mixer)
+RADIUS_EVERY = 500
+
+
+def chebyshev_coefficients(s, damping=None):
+    """w0, w1 and T_j(w0), j = 0..s, of the s-stage first-order RKC method [VHS1980].
+
+    R_s(z) = T_s(w0 + w1 z) / T_s(w0), w0 = 1 + eps / s^2 and
+    w1 = T_s(w0) / T_s'(w0), so that R_s(z) = 1 + z + O(z^2).
+    """
+    w0 = 1.0 + (RKC_DAMPING if damping is None else damping) / (s * s)
+    T = [1.0, w0]
+    U = [1.0, 2.0 * w0]            # Chebyshev polynomials of the second kind: T_s' = s U_{s-1}
+    for _ in range(2, s + 1):
+        T.append(2.0 * w0 * T[-1] - T[-2])
+        U.append(2.0 * w0 * U[-1] - U[-2])
+    w1 = T[s] / (s * U[s - 1])
+    return w0, w1, T[:s + 1]
+
+
+def stability_interval(s, damping=None):
+    """beta(s): the s-stage method is stable for dt lambda in [-beta(s), 0]."""
+    w0, w1, _ = chebyshev_coefficients(s, damping)
+    return (1.0 + w0) / w1
+
+
+def stages_for(z, damping=None):
+    """The fewest stages whose stability interval covers z = dt nu rho(L) (>= 0)."""
+    s = 1
+    while stability_interval(s, damping) < z:
+        s += 1
+    return s
+
+
+def damping_for(s, z, largest=RKC_MAX_DAMPING):
+    """The largest damping eps in [RKC_DAMPING, largest] whose s-stage interval still
+    covers z: the stages' slack spent on damping the stiffest modes
+    (|R_s| <= 1 / T_s(w0) inside the interval), at no extra cost."""
+    lo, hi = RKC_DAMPING, largest
+    if stability_interval(s, hi) >= z:
+        return hi
+    for _ in range(40):            # bisection: beta(s, eps) falls as eps grows
+        mid = 0.5 * (lo + hi)
+        if stability_interval(s, mid) >= z:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def _laplacian_of(ctx, s, u, v):
+    """nu-free velocity Laplacian (eq. 8) of fluid (u, v): walls and ghosts from eq. 36."""
+    nf = ctx.nf
+    uf = s.u.copy()
+    vf = s.v.copy()
+    uf[:nf] = u
+    vf[:nf] = v
+    nl = ctx.nl
+    bc.boundary_velocity(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth,
+                         ctx.bu, ctx.bv, ctx.bomega, uf, vf)
+    _, lap, _ = op.gradient_laplacian(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
+                                      ctx.V, ctx.B, ctx.Bh, ctx.E, np.stack((uf, vf)), s.m,
+                                      s.rho, np.empty((0, uf.size)))
+    return lap[0], lap[1]
+
+
+class SpectralRadius:
+    """rho(L) of the velocity Laplacian with its walls, by power iteration.
+
+    Refreshed every RADIUS_EVERY steps (the Simulation says when) from a
+    fixed start vector, so that runs are reproducible; the value is kept in
+    checkpoints.
+    """
+
+    def __init__(self):
+        self.value = None
+
+    def get(self, ctx, s, refresh):
+        if refresh or self.value is None:
+            self.value = self.estimate(ctx, s)
+        return self.value
+
+    @staticmethod
+    def estimate(ctx, s, iterations=POWER_ITERATIONS):
+        nb = ctx.bu.size
+        still = replace(ctx, bu=np.zeros(nb), bv=np.zeros(nb), bomega=np.zeros(nb))
+        x = np.random.default_rng(0).standard_normal((2, ctx.nf))
+        radius = 0.0
+        for _ in range(iterations):
+            x /= np.linalg.norm(x)
+            x = np.stack(_laplacian_of(still, s, x[0], x[1]))
+            radius = float(np.linalg.norm(x))
+        return radius
+
+
+def chebyshev_stages(y0, f0, rate, dt, nstage, damping=None):
+    """Y_s of the s-stage first-order RKC method for dY/dt = rate(Y) [VHS1980]:
+
+    Y_0 = y0,  Y_1 = Y_0 + (w1 / w0) dt f0  (f0 = rate(y0)),
+    Y_j = mu_j Y_{j-1} + nu_j Y_{j-2} + mu~_j dt rate(Y_{j-1}),  j = 2..s,
+    mu_j = 2 w0 T_{j-1} / T_j,  nu_j = -T_{j-2} / T_j,  mu~_j = 2 w1 T_{j-1} / T_j
+    (T_j = T_j(w0); mu_j + nu_j = 1).  For rate(Y) = lambda Y this is
+    R_s(dt lambda) y0 with R_s(z) = T_s(w0 + w1 z) / T_s(w0).  y0, f0 and what
+    rate returns are tuples of arrays (the velocity components).
+    """
+    w0, w1, T = chebyshev_coefficients(nstage, damping)
+    prev = y0
+    cur = tuple(y + (w1 / w0) * dt * f for y, f in zip(y0, f0))
+    for j in range(2, nstage + 1):
+        mu, nu_, mt = 2.0 * w0 * T[j - 1] / T[j], -T[j - 2] / T[j], 2.0 * w1 * T[j - 1] / T[j]
+        f = rate(cur)
+        prev, cur = cur, tuple(mu * c + nu_ * p + (mt * dt) * fk for c, p, fk in zip(cur, prev, f))
+    return cur
+
+
+def rkc_update(ctx, s, dt, lap, radius, refresh):
+    """V* by :func:`chebyshev_stages` for dV/dt = F(V) = g + nu L V (eqs. 20-21 with
+    the Laplacian of eq. 8, walls of eq. 36 at t^n), with the fewest stages that
+    cover RKC_SAFETY x dt nu rho(L).  lap: (L u^n, L v^n) from the scheme's
+    operator pass (F(V^n) costs nothing); radius: the Simulation's
+    :class:`SpectralRadius` (re-estimated if ``refresh``).  Returns (us, vs, stages).
+    """
+    nf = ctx.nf
+    z = RKC_SAFETY * dt * ctx.nu * radius.get(ctx, s, refresh)
+    nstage = stages_for(z)
+    g = ctx.g
+
+    def rate(vel):
+        lu, lv = _laplacian_of(ctx, s, vel[0], vel[1])
+        return g[0] + ctx.nu * lu, g[1] + ctx.nu * lv
+
+    f0 = (g[0] + ctx.nu * lap[0], g[1] + ctx.nu * lap[1])
+    us, vs = chebyshev_stages((s.u[:nf], s.v[:nf]), f0, rate, dt, nstage,
+                              damping_for(nstage, z))
+    return us, vs, nstage

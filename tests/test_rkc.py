@@ -1,0 +1,172 @@
+"""The Runge-Kutta-Chebyshev viscous step (sphsolver.viscous, SolverOptions(viscous="rkc")).
+
+Its polynomial (exact properties), the stage recurrence against it, the
+spectral-radius estimate against eigs of the assembled Laplacian, the
+analytical start-up flows at 10 and 100 times the explicit step, spin-up and
+Taylor-Couette at low Re with the acoustic step, and a resume that continues
+bit for bit.  The start-up errors are in the README ("The micromixer regime")
+beside the implicit step's.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from sphsolver import analytical as an
+from sphsolver import viscous
+from sphsolver.scenes.channel import channel
+from sphsolver.scenes.spinup import solid_body, spinup
+from sphsolver.scenes.taylor_couette import exact_velocity, taylor_couette
+from sphsolver.simulation import Simulation, SolverOptions
+
+L, NU, U0, F = 1e-3, 1e-6, 1.25e-5, 1e-4
+TIMES = (0.02, 0.05, 0.1, 0.2, 1.0)
+
+
+def _R(s, z, damping=None):
+    """R_s(z) = T_s(w0 + w1 z) / T_s(w0), by the Chebyshev recurrence."""
+    w0, w1, T = viscous.chebyshev_coefficients(s, damping)
+    x = w0 + w1 * np.asarray(z, float)
+    a, b = np.ones_like(x), x
+    for _ in range(2, s + 1):
+        a, b = b, 2.0 * x * b - a
+    return (b if s >= 1 else a) / T[s]
+
+
+@pytest.mark.parametrize("s", [1, 2, 3, 5, 10, 20])
+def test_polynomial_is_first_order_and_stable_on_its_interval(s):
+    beta = viscous.stability_interval(s)
+    z = np.linspace(-beta, 0.0, 4001)
+    assert np.max(np.abs(_R(s, z))) <= 1.0 + 1e-12
+    # with the damping that damping_for spends the slack on: still stable, and the
+    # stiff part of the interval damped by 1 / T_s(w0)
+    eps = viscous.damping_for(s, 0.8 * beta)
+    beta_e = viscous.stability_interval(s, eps)
+    assert eps >= viscous.RKC_DAMPING and beta_e >= 0.8 * beta * (1 - 1e-12)
+    w0, _, T = viscous.chebyshev_coefficients(s, eps)
+    ze = np.linspace(-beta_e, -0.5 * beta_e, 2001)
+    assert np.max(np.abs(_R(s, ze, eps))) <= 1.0 / T[s] + 1e-12
+    h = 1e-6
+    assert abs((_R(s, h) - _R(s, -h)) / (2 * h) - 1.0) < 1e-6      # R'(0) = 1
+    assert abs(_R(s, -beta * 1.05)) > 1.0                           # and not beyond it
+    # damping eps -> 0 gives the undamped Chebyshev interval 2 s^2
+    assert abs(viscous.stability_interval(s, 1e-9) - 2.0 * s * s) < 1e-5 * s * s
+
+
+def test_stage_count_is_the_fewest_that_covers():
+    for z in (0.5, 1.9, 2.5, 12.6, 15.7, 126.0, 1e4):
+        s = viscous.stages_for(z)
+        assert viscous.stability_interval(s) >= z
+        assert s == 1 or viscous.stability_interval(s - 1) < z
+
+
+@pytest.mark.parametrize("s", [1, 2, 4, 9])
+def test_stages_apply_the_polynomial(s):
+    """For dy/dt = lambda y the recurrence returns R_s(dt lambda) y0, to round-off."""
+    lam = -np.array([0.0, 0.3, 2.0, 7.0, 0.9 * viscous.stability_interval(s)])
+    y0 = (np.ones_like(lam), np.full_like(lam, 2.0))
+    f0 = (lam * y0[0], lam * y0[1])
+    ys = viscous.chebyshev_stages(y0, f0, lambda y: (lam * y[0], lam * y[1]), 1.0, s)
+    np.testing.assert_allclose(ys[0], _R(s, lam), rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(ys[1], 2.0 * _R(s, lam), rtol=1e-12, atol=1e-14)
+
+
+def test_spectral_radius_estimate_is_close_below_the_largest_eigenvalue():
+    """Power iteration on the matrix-free Laplacian with its walls against eigs of the
+    assembled one (the channel: largest |lambda| dx^2 = 4.12, measured)."""
+    sim = Simulation(channel(20, L=L, nu=NU, force=0.0, u_wall=U0), SolverOptions(shifting=0.0))
+    sim.step()
+    ctx = sim._context()
+    A, _ = viscous.system_matrix(ctx, 1.0)
+    lap = sp.identity(sim.nf, format="csr") - A
+    top = float(np.max(np.abs(spla.eigs(lap, k=3, which="LM", return_eigenvectors=False,
+                                        tol=1e-8, maxiter=20000))))
+    est = viscous.SpectralRadius.estimate(ctx, sim.s)
+    assert 0.95 * top <= est <= 1.0000001 * top
+    assert viscous.RKC_SAFETY * est > top
+
+
+def _channel_errors(kind, factor):
+    if kind == "couette":
+        sc = channel(20, L=L, nu=NU, force=0.0, u_wall=U0)
+        peak, ref = U0, (lambda y, t: an.couette(y, t, L, NU, U0))
+    else:
+        sc = channel(20, L=L, nu=NU, force=F)
+        peak, ref = F * L * L / (8 * NU), (lambda y, t: an.poiseuille(y, t, L, NU, F))
+    sim = Simulation(sc, SolverOptions(shifting=0.0, viscous="rkc"))
+    dt = factor * sim.opt.beta_t * sc.dx ** 2 / sc.nu
+    assert dt < sim.stable_dt()      # below the acoustic limit: the viscous one is gone
+    errs = []
+    for T in TIMES:
+        while sim.t < T * (1 - 1e-12):
+            sim.step(min(dt, T - sim.t))
+        f = sim.fluid()
+        errs.append(float(np.max(np.abs(f["u"] - ref(f["y"], T)))) / peak)
+    return errs
+
+
+# Measured errors at t = 0.02, 0.05, 0.1, 0.2, 1 s (% of the peak velocity):
+#   Couette 10x     3.32 0.88 0.45 0.27 0.00     (backward Euler 3.6 at t = 0.02)
+#   Poiseuille 10x  0.31 0.43 0.57 0.45 0.05     (backward Euler 1.1)
+#   Poiseuille 100x 2.84 3.20 4.84 4.04 0.05     (backward Euler 6.0)
+#   Couette 100x    51.4 24.8 9.26 3.59 0.003    (backward Euler 12.3 / 6.8 / 5.1 / 3.6)
+# RKC is not L-stable: the one 0.02 s step from the Couette wall's impulsive
+# start at 100x leaves its stiffest modes damped only by 1 / T_s(w0).  The
+# bounds are the measured values plus 10 %.
+@pytest.mark.parametrize("kind, factor, bounds", [
+    ("couette", 10, (3.32, 0.88, 0.45, 0.27, 0.01)),
+    ("poiseuille", 10, (0.31, 0.43, 0.57, 0.45, 0.05)),
+    ("poiseuille", 100, (2.84, 3.20, 4.84, 4.04, 0.05)),
+    ("couette", 100, (51.4, 24.8, 9.26, 3.59, 0.01)),
+])
+def test_startup_channel_at_large_steps(kind, factor, bounds):
+    errs = _channel_errors(kind, factor)
+    for e, b in zip(errs, bounds):
+        assert 100 * e <= 1.1 * b, errs
+    assert errs[-1] <= 1e-3, errs      # the steady profile (explicit: 0.05 %)
+
+
+def test_spinup_at_low_re_with_the_acoustic_step():
+    """Re 0.1: the acoustic step is 12x the explicit viscous one; solid-body rotation
+    within 1 % of omega R at t = R^2 / nu (as the implicit step)."""
+    sc = spinup(12, Re=0.1)
+    sim = Simulation(sc, SolverOptions(viscous="rkc"))
+    assert sim.stable_dt() > 10 * sim.opt.beta_t * sc.dx ** 2 / sc.nu
+    sim.run_until(sc.params["spinup_time"])
+    f = sim.fluid()
+    ue, ve = solid_body(f["x"], f["y"], sc.params["omega"])
+    err = np.max(np.hypot(f["u"] - ue, f["v"] - ve)) / (abs(sc.params["omega"]) * sc.params["R"])
+    assert err <= 0.01
+
+
+def test_taylor_couette_at_low_re():
+    """Re 0.05, the acoustic step 12x the viscous one: the steady profile within 0.2 % of
+    omega r1 (the implicit step's bound)."""
+    sc = taylor_couette(12, r1=0.5, r2=1.0, omega=1.0, Re=0.05, spin_up=0.05)
+    sim = Simulation(sc, SolverOptions(viscous="rkc"))
+    assert sim.stable_dt() > 10 * sim.opt.beta_t * sc.dx ** 2 / sc.nu
+    sim.run_until(0.05 + 1.3 * sc.params["diffusion_time"])
+    f = sim.fluid()
+    r = np.hypot(f["x"], f["y"])
+    ut = (-f["u"] * f["y"] + f["v"] * f["x"]) / r
+    assert np.max(np.abs(ut - exact_velocity(r, 1.0, 0.5, 1.0))) < 2e-3 * 0.5
+
+
+def test_resume_continues_bit_for_bit():
+    """The spectral radius (and so the stage count) comes back with the checkpoint."""
+    def make():
+        return Simulation(channel(20, L=L, nu=NU, force=F), SolverOptions(viscous="rkc"))
+    dt = 10 * 0.25 * (L / 20) ** 2 / NU
+    a = make()
+    for _ in range(7):
+        a.step(dt)
+    ck = {k: np.copy(v) for k, v in a.checkpoint().items()}
+    assert "rkc_spectral_radius" in ck
+    b = make()
+    b.restore(ck)
+    for sim in (a, b):
+        for _ in range(5):
+            sim.step(dt)
+    for k in ("x", "y", "u", "v", "p"):
+        np.testing.assert_array_equal(a.fluid()[k], b.fluid()[k])
