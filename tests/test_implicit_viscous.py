@@ -112,9 +112,9 @@ def test_spinup_at_low_re_with_the_acoustic_step():
     """Re = omega R^2 / nu = 0.1: the acoustic step is 12x the explicit viscous one; the
     container's fluid reaches solid-body rotation within 1 % of omega R at t = R^2 / nu."""
     sc = spinup(12, Re=0.1)
-    sim = Simulation(sc, SolverOptions(viscous="auto"))
+    sim = Simulation(sc, SolverOptions(viscous="implicit"))
     explicit = sim.opt.beta_t * sc.dx ** 2 / sc.nu
-    assert sim.stable_dt() > 10 * explicit and sim._implicit
+    assert sim.stable_dt() > 10 * explicit
     sim.run_until(sc.params["spinup_time"])
     f = sim.fluid()
     ue, ve = solid_body(f["x"], f["y"], sc.params["omega"])
@@ -139,9 +139,10 @@ def test_taylor_couette_at_low_re():
 def test_auto_is_explicit_where_the_acoustic_limit_binds():
     sim = Simulation(build_mixer("circular", "co", 3.94, particles=800), SolverOptions(viscous="auto"))
     sim.stable_dt()
-    assert not sim._implicit
+    assert sim.viscous_mode() == "explicit"
     low = Simulation(channel(20, L=L, nu=NU, force=F), SolverOptions(viscous="auto"))
-    assert low.stable_dt() > 100 * low.opt.beta_t * low.scene.dx ** 2 / NU and low._implicit
+    assert low.stable_dt() > 100 * low.opt.beta_t * low.scene.dx ** 2 / NU
+    assert low.viscous_mode() == "rkc"
 
 
 def test_a_solve_that_does_not_converge_stops_the_run(monkeypatch):

@@ -29,7 +29,8 @@ VISCOUS = {
                 "theta 1 backward Euler, 0.5 Crank-Nicolson); no viscous limit",
     "rkc": "V* by s first-order Runge-Kutta-Chebyshev stages (sphsolver.viscous.rkc_update), "
            "s ~ sqrt(dt nu rho(L) / 2) Laplacian evaluations; no viscous limit",
-    "auto": "implicit in the steps where dx^2 / nu would be the smallest limit of eq. 28",
+    "auto": "rkc in the steps where dx^2 / nu would be the smallest limit of eq. 28, "
+            "explicit in the others",
 }
 
 # Concentration transport, name -> SolverOptions.conservative_diffusion.

@@ -258,20 +258,28 @@ class Simulation:
             lim.append(d * d / sc.alpha)
         viscous = d * d / sc.nu if sc.nu > 0 else math.inf
         # the implicit and the RKC viscous steps have no viscous limit; auto
-        # takes the implicit one where that limit would be the smallest
-        self._implicit = self.opt.viscous == "implicit" or (
-            self.opt.viscous == "auto" and viscous < min(lim))
-        if not (self._implicit or self.opt.viscous == "rkc"):
+        # takes the RKC one where that limit would be the smallest
+        self._mode = self.opt.viscous
+        if self._mode == "auto":
+            self._mode = "rkc" if viscous < min(lim) else "explicit"
+        if self._mode == "explicit":
             lim.append(viscous)
         return self.opt.beta_t * min(lim)
 
-    def _implicit_now(self):
-        """Whether this step's viscous part is implicit (``auto``: as stable_dt decided)."""
+    def viscous_mode(self):
+        """This step's viscous predictor: explicit, implicit or rkc (``auto``: as
+        stable_dt decided for the current state)."""
         if self.opt.viscous != "auto":
-            return self.opt.viscous == "implicit"
-        if not hasattr(self, "_implicit"):
+            return self.opt.viscous
+        if not hasattr(self, "_mode"):
             self.stable_dt()
-        return self._implicit
+        return self._mode
+
+    def _viscous_context(self):
+        """The step context's fields that select the viscous predictor."""
+        mode = self.viscous_mode()
+        return dict(implicit_viscous=mode == "implicit",
+                    chebyshev=self._radius if mode == "rkc" else None)
 
     def _body_speed(self):
         if not hasattr(self, "_bspeed"):
@@ -305,12 +313,11 @@ class Simulation:
                         bdepth=self.bdepth, g=self.g, nu=sc.nu, c0=sc.c0, rho0=sc.rho0,
                         p0=sc.p0, convective=self.opt.convective_divergence,
                         h=sc.h, density_diffusion=self.opt.density_diffusion,
-                        implicit_viscous=self._implicit_now(),
+                        **self._viscous_context(),
                         viscous_rtol=self.opt.viscous_rtol,
                         viscous_theta=self.opt.viscous_theta,
                         viscous_preconditioner=self._preconditioner,
                         viscous_refresh=self.nstep % self.opt.reorder_every == 0,
-                        chebyshev=self._radius if self.opt.viscous == "rkc" else None,
                         chebyshev_refresh=self.nstep % RADIUS_EVERY == 0)
 
     def _concentration_boundary(self, ctx):
@@ -326,8 +333,7 @@ class Simulation:
         ctx = self._context()
         if dt is None:
             dt = self.stable_dt()
-            if ctx.implicit_viscous != self._implicit_now():   # auto switched with this dt
-                ctx = replace(ctx, implicit_viscous=self._implicit_now())
+            ctx = replace(ctx, **self._viscous_context())   # auto may switch with this dt
         # the concentration's gradient and Laplacian (eq. 27), or its
         # conservative Laplacian, ride along in the scheme's operator pass
         has_C = s.C is not None

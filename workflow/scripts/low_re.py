@@ -5,7 +5,7 @@
         --out-png results/low_re/low_re.png
 
 One row per case: Re, Sc, Pe = Re Sc, the Mach number and the sound-speed
-criterion that set it, whether the viscous step ran implicit, steps and wall
+criterion that set it, the viscous option (SolverOptions.viscous), steps and wall
 time per revolution and their ratio to the same geometry's Re 3.94, Sc 1000
 case (the reference of both series: its Pe, 3940, is the fixed-Pe series'),
 and D at revolutions 1, 2 and the last one.  The figure has one

@@ -25,6 +25,7 @@ import pandas as pd
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "src"))
 
+from sphsolver.options import VISCOUS  # noqa: E402
 from sphsolver.scenes.mixer import build_mixer  # noqa: E402
 from sphsolver.simulation import Simulation, SimulationDiverged, SolverOptions  # noqa: E402
 
@@ -103,7 +104,7 @@ def main(argv=None):
     ap.add_argument("--out", default="results/stability", help="output folder")
     ap.add_argument("--re", type=float, nargs="+", default=None,
                     help="run only the matrix's runs at these Re (default: all)")
-    ap.add_argument("--viscous", choices=("explicit", "implicit", "auto"), default="explicit",
+    ap.add_argument("--viscous", choices=tuple(VISCOUS), default="explicit",
                     help="viscous predictor of every run (SolverOptions.viscous)")
     ap.add_argument("--mach", type=float, default=None,
                     help="Mach number of the tip speed (default: the sound speed from the "
