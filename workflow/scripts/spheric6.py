@@ -19,8 +19,11 @@ NUMBA_NUM_THREADS=1, logs in logs/spheric6_*.log), then
 ``python workflow/scripts/spheric6_report.py``:
 
     for re in 150 100 50; do for s in recoupled standard; do
-      python workflow/scripts/spheric6.py --re $re --scheme $s --particles 20000 \
+      python workflow/scripts/spheric6.py --re $re --scheme $s --particles 40000 \
+        --c0 40 --wall-clearance 0.25 \
         --output results/validation/spheric6_Re$(printf %03d $re)_$s.nc; done; done
+    (the same at --particles 20000 and the default c0 = 20 gave the
+    spheric6_Re*_{scheme}_n20000.nc files)
     for n in 5000 10000; do python workflow/scripts/spheric6.py --particles $n \
         --output results/validation/spheric6_Re150_recoupled_n$n.nc; done
     python workflow/scripts/spheric6.py --particles 10000 --c0 40 \
