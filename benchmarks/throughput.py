@@ -32,8 +32,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 
-def measure(particles, scheme, threads, steps, repeats):
-    """Run in this process: returns timing figures (the caller sets the threads)."""
+def measure(particles, scheme, threads, steps, repeats, start_at=None):
+    """Run in this process: returns timing figures (the caller sets the threads).
+
+    start_at: a wall-clock time (time.time()) to wait for after the warm-up, so
+    that runs started together are timed over the same interval.
+    """
     import numba
     import numpy as np
 
@@ -44,6 +48,8 @@ def measure(particles, scheme, threads, steps, repeats):
     sim = Simulation(scene, SolverOptions(scheme=scheme, max_density_error=0.5))
     for _ in range(20):  # compile, fill the Verlet list, start the flow
         sim.step()
+    if start_at is not None:
+        time.sleep(max(0.0, start_at - time.time()))
     per_step = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -75,16 +81,19 @@ def main(argv=None):
                     help="also time two single-thread runs at once against one two-thread run")
     ap.add_argument("--one", nargs=3, metavar=("PARTICLES", "SCHEME", "THREADS"),
                     help=argparse.SUPPRESS)  # internal: one measurement, JSON on stdout
+    ap.add_argument("--start-at", type=float, default=None, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.one:
         steps = a.steps if int(a.one[0]) < 50000 else max(5, a.steps // 4)
-        print(json.dumps(measure(int(a.one[0]), a.one[1], int(a.one[2]), steps, a.repeats)))
+        print(json.dumps(measure(int(a.one[0]), a.one[1], int(a.one[2]), steps, a.repeats,
+                                 a.start_at)))
         return
     env = dict(os.environ, NUMBA_NUM_THREADS=str(max(a.threads)))
 
-    def one(n, scheme, th):
+    def one(n, scheme, th, start_at=None, steps=a.steps):
+        extra = [] if start_at is None else ["--start-at", repr(start_at)]
         return subprocess.Popen([sys.executable, __file__, "--one", str(n), scheme, str(th),
-                                 "--steps", str(a.steps), "--repeats", str(a.repeats)],
+                                 "--steps", str(steps), "--repeats", str(a.repeats)] + extra,
                                 stdout=subprocess.PIPE, text=True, env=env)
 
     def result(proc):
@@ -108,7 +117,15 @@ def main(argv=None):
     pair = None
     if a.side_by_side:
         n = a.sizes[0]
-        both = [result(p) for p in [one(n, "recoupled", 1) for _ in range(2)]]
+        # both timed over the same interval (after their warm-ups), 5x longer blocks
+        start_at = time.time() + 60.0
+        procs = [one(n, "recoupled", 1, start_at, 5 * a.steps) for _ in range(2)]
+        try:
+            both = [result(p) for p in procs]
+        finally:
+            for p in procs:
+                if p.poll() is None:
+                    p.kill()
         two = [r for r in rows if r["particles_requested"] == n and r["scheme"] == "recoupled"
                and r["threads"] == 2]
         pair = {"particles_requested": n, "n_total": both[0]["n_total"],

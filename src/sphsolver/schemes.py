@@ -98,8 +98,7 @@ def _viscous_update(ctx, s, dt, lap_u, lap_v):
     or, with ctx.implicit_viscous, (I - dt nu L) V* = V^n + dt g (sphsolver.viscous);
     or, with ctx.chebyshev, by Runge-Kutta-Chebyshev stages (viscous.rkc_update)."""
     if ctx.chebyshev is not None:
-        us, vs, _ = viscous.rkc_update(ctx, s, dt, (lap_u, lap_v), ctx.chebyshev,
-                                       ctx.chebyshev_refresh)
+        us, vs, _ = viscous.rkc_update(ctx, s, dt, (lap_u, lap_v), ctx.chebyshev)
         return us, vs
     if ctx.implicit_viscous:
         us, vs, _ = viscous.implicit_update(ctx, s, dt, ctx.viscous_rtol, ctx.viscous_theta,

@@ -19,7 +19,7 @@ from .boundaries import boundary_scalar, wall_clearance
 from .motion import Fixed
 from .options import SolverOptions  # noqa: F401  (re-exported: sphsolver.simulation.SolverOptions)
 from .kernel import wendland_w
-from .viscous import RADIUS_EVERY, Preconditioner, SpectralRadius, ViscousSolveFailed
+from .viscous import Preconditioner, SpectralRadius, ViscousSolveFailed
 from .shifting import ANTI_CLUMPING, apply_shift, concentration_gradient, shift_vector
 
 
@@ -82,7 +82,6 @@ class _Context:
     viscous_preconditioner: object = None  # its viscous.Preconditioner, kept by the Simulation
     viscous_refresh: bool = True    # refactorise it this step (particles re-ordered)
     chebyshev: object = None        # viscous.SpectralRadius: the RKC viscous predictor; None: not it
-    chebyshev_refresh: bool = True  # re-estimate its spectral radius this step
 
 
 @nb.njit(cache=True)
@@ -278,6 +277,7 @@ class Simulation:
     def _viscous_context(self):
         """The step context's fields that select the viscous predictor."""
         mode = self.viscous_mode()
+        self._radius.now = self.nstep
         return dict(implicit_viscous=mode == "implicit",
                     chebyshev=self._radius if mode == "rkc" else None)
 
@@ -317,8 +317,7 @@ class Simulation:
                         viscous_rtol=self.opt.viscous_rtol,
                         viscous_theta=self.opt.viscous_theta,
                         viscous_preconditioner=self._preconditioner,
-                        viscous_refresh=self.nstep % self.opt.reorder_every == 0,
-                        chebyshev_refresh=self.nstep % RADIUS_EVERY == 0)
+                        viscous_refresh=self.nstep % self.opt.reorder_every == 0)
 
     def _concentration_boundary(self, ctx):
         """Wall and ghost C from the fluid: insulated walls, dC/dn = 0 (eq. 35)."""
@@ -507,6 +506,7 @@ class Simulation:
         d["clearance_acted"] = np.int64(self.clearance_acted)
         if self._radius.value is not None:   # RKC: its stage count follows this estimate
             d["rkc_spectral_radius"] = np.float64(self._radius.value)
+            d["rkc_spectral_radius_step"] = np.int64(self._radius.step)
         d.update(self.search.state())
         return d
 
@@ -525,8 +525,10 @@ class Simulation:
         self.dt = float(d["dt"])
         self._bspeed = float(d.get("body_speed", 0.0))
         self.clearance_acted = int(d.get("clearance_acted", 0))
+        self._radius.value = self._radius.step = None
         if "rkc_spectral_radius" in d:
             self._radius.value = float(d["rkc_spectral_radius"])
+            self._radius.step = int(d["rkc_spectral_radius_step"])
         self.search.set_state(d)
 
     def options_dict(self):

@@ -33,6 +33,7 @@ the step over the explicit limit.  No matrix, no solve, no tolerance; it
 resumes bit for bit (the spectral-radius estimate is in the checkpoint).
 """
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -168,8 +169,7 @@ RKC_MAX_DAMPING = 1.0
 # next refresh
 RKC_SAFETY = 1.25
 POWER_ITERATIONS = 20
-# steps between two estimates (20 power iterations cost about 20 stages; the
-# estimate moved by < 1 % over a revolution of the mixer)
+# steps between two estimates (20 power iterations cost about 20 stages)
 RADIUS_EVERY = 500
 
 
@@ -197,7 +197,13 @@ def stability_interval(s, damping=None):
 
 def stages_for(z, damping=None):
     """The fewest stages whose stability interval covers z = dt nu rho(L) (>= 0)."""
-    s = 1
+    if not (math.isfinite(z) and z >= 0.0):
+        raise ValueError(f"RKC: dt nu rho(L) must be finite and >= 0, got {z}")
+    eps = RKC_DAMPING if damping is None else damping
+    # beta(s) ~ (2 - 4 eps / 3) s^2 from below: start just under that root
+    s = max(1, int(math.sqrt(z / (2.0 - 4.0 * eps / 3.0))) - 1)
+    while s > 1 and stability_interval(s - 1, damping) >= z:
+        s -= 1
     while stability_interval(s, damping) < z:
         s += 1
     return s
@@ -238,17 +244,24 @@ def _laplacian_of(ctx, s, u, v):
 class SpectralRadius:
     """rho(L) of the velocity Laplacian with its walls, by power iteration.
 
-    Refreshed every RADIUS_EVERY steps (the Simulation says when) from a
-    fixed start vector, so that runs are reproducible; the value is kept in
-    checkpoints.
+    Estimated at the first RKC step and again at the first RKC step at least
+    RADIUS_EVERY steps after the last estimate (the Simulation says which step
+    it is, ``now``), from a fixed start vector, so that runs are reproducible;
+    the value and its step are kept in checkpoints.
     """
 
     def __init__(self):
         self.value = None
+        self.step = None     # the step of the last estimate
+        self.now = 0         # the current step, set by the Simulation
 
-    def get(self, ctx, s, refresh):
-        if refresh or self.value is None:
+    def due(self):
+        return self.value is None or self.step is None or self.now - self.step >= RADIUS_EVERY
+
+    def get(self, ctx, s):
+        if self.due():
             self.value = self.estimate(ctx, s)
+            self.step = self.now
         return self.value
 
     @staticmethod
@@ -258,7 +271,10 @@ class SpectralRadius:
         x = np.random.default_rng(0).standard_normal((2, ctx.nf))
         radius = 0.0
         for _ in range(iterations):
-            x /= np.linalg.norm(x)
+            norm = np.linalg.norm(x)
+            if not norm > 0.0:         # L x = 0: no coupling at all
+                return 0.0
+            x /= norm
             x = np.stack(_laplacian_of(still, s, x[0], x[1]))
             radius = float(np.linalg.norm(x))
         return radius
@@ -284,15 +300,15 @@ def chebyshev_stages(y0, f0, rate, dt, nstage, damping=None):
     return cur
 
 
-def rkc_update(ctx, s, dt, lap, radius, refresh):
+def rkc_update(ctx, s, dt, lap, radius):
     """V* by :func:`chebyshev_stages` for dV/dt = F(V) = g + nu L V (eqs. 20-21 with
     the Laplacian of eq. 8, walls of eq. 36 at t^n), with the fewest stages that
     cover RKC_SAFETY x dt nu rho(L).  lap: (L u^n, L v^n) from the scheme's
     operator pass (F(V^n) costs nothing); radius: the Simulation's
-    :class:`SpectralRadius` (re-estimated if ``refresh``).  Returns (us, vs, stages).
+    :class:`SpectralRadius` (re-estimated when due).  Returns (us, vs, stages).
     """
     nf = ctx.nf
-    z = RKC_SAFETY * dt * ctx.nu * radius.get(ctx, s, refresh)
+    z = RKC_SAFETY * dt * ctx.nu * radius.get(ctx, s)
     nstage = stages_for(z)
     g = ctx.g
 
