@@ -69,14 +69,16 @@ def test_assembled_laplacian_is_the_explicit_one(scene):
             assert np.max(np.abs(got - lap[k])) <= 1e-11 * scale
 
 
-def _channel_errors(kind, factor, theta):
+def _channel_errors(kind, factor, theta=1.0, viscous="implicit"):
+    """Largest error (fraction of the peak velocity) at each of TIMES, stepping at
+    factor x the explicit limit with the given viscous predictor."""
     if kind == "couette":
         sc = channel(20, L=L, nu=NU, force=0.0, u_wall=U0)
         peak, ref = U0, (lambda y, t: an.couette(y, t, L, NU, U0))
     else:
         sc = channel(20, L=L, nu=NU, force=F)
         peak, ref = F * L * L / (8 * NU), (lambda y, t: an.poiseuille(y, t, L, NU, F))
-    sim = Simulation(sc, SolverOptions(shifting=0.0, viscous="implicit", viscous_theta=theta))
+    sim = Simulation(sc, SolverOptions(shifting=0.0, viscous=viscous, viscous_theta=theta))
     dt = factor * sim.opt.beta_t * sc.dx ** 2 / sc.nu
     assert dt < sim.stable_dt()      # below the acoustic limit: the viscous one is gone
     errs = []
@@ -108,11 +110,13 @@ def test_backward_euler_error_shrinks_with_the_step(kind):
     assert e100[-1] <= 1e-3
 
 
-def test_spinup_at_low_re_with_the_acoustic_step():
+@pytest.mark.parametrize("viscous", ["implicit", "rkc"])
+def test_spinup_at_low_re_with_the_acoustic_step(viscous):
     """Re = omega R^2 / nu = 0.1: the acoustic step is 12x the explicit viscous one; the
-    container's fluid reaches solid-body rotation within 1 % of omega R at t = R^2 / nu."""
+    container's fluid reaches solid-body rotation within 1 % of omega R at t = R^2 / nu,
+    with the implicit and with the RKC step."""
     sc = spinup(12, Re=0.1)
-    sim = Simulation(sc, SolverOptions(viscous="implicit"))
+    sim = Simulation(sc, SolverOptions(viscous=viscous))
     explicit = sim.opt.beta_t * sc.dx ** 2 / sc.nu
     assert sim.stable_dt() > 10 * explicit
     sim.run_until(sc.params["spinup_time"])
@@ -122,12 +126,13 @@ def test_spinup_at_low_re_with_the_acoustic_step():
     assert err <= 0.01
 
 
-def test_taylor_couette_at_low_re():
+@pytest.mark.parametrize("viscous", ["implicit", "rkc"])
+def test_taylor_couette_at_low_re(viscous):
     """Re 0.05, 12 across the gap, 1.3 diffusion times after the disc's spin-up at the
     acoustic step (12x the viscous one): the steady profile within 0.2 % of omega r1
-    (explicit at Re 1: the same bound)."""
+    (explicit at Re 1: the same bound), with the implicit and with the RKC step."""
     sc = taylor_couette(12, r1=0.5, r2=1.0, omega=1.0, Re=0.05, spin_up=0.05)
-    sim = Simulation(sc, SolverOptions(viscous="implicit"))
+    sim = Simulation(sc, SolverOptions(viscous=viscous))
     assert sim.stable_dt() > 10 * sim.opt.beta_t * sc.dx ** 2 / sc.nu
     sim.run_until(0.05 + 1.3 * sc.params["diffusion_time"])
     f = sim.fluid()

@@ -2,9 +2,9 @@
 
 Its polynomial (exact properties), the stage recurrence against it, the
 spectral-radius estimate against eigs of the assembled Laplacian, the
-analytical start-up flows at 10 and 100 times the explicit step, spin-up and
-Taylor-Couette at low Re with the acoustic step, and a resume that continues
-bit for bit.  The start-up errors are in the README ("The micromixer regime")
+analytical start-up flows at 10 and 100 times the explicit step, and a resume
+that continues bit for bit.  Spin-up and Taylor-Couette at low Re with the
+acoustic step run for both steps in tests/test_implicit_viscous.py.  The start-up errors are in the README ("The micromixer regime")
 beside the implicit step's.
 """
 
@@ -13,15 +13,10 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sphsolver import analytical as an
 from sphsolver import viscous
 from sphsolver.scenes.channel import channel
-from sphsolver.scenes.spinup import solid_body, spinup
-from sphsolver.scenes.taylor_couette import exact_velocity, taylor_couette
 from sphsolver.simulation import Simulation, SolverOptions
-
-L, NU, U0, F = 1e-3, 1e-6, 1.25e-5, 1e-4
-TIMES = (0.02, 0.05, 0.1, 0.2, 1.0)
+from test_implicit_viscous import F, L, NU, U0, _channel_errors
 
 
 def _R(s, z, damping=None):
@@ -96,25 +91,6 @@ def test_spectral_radius_estimate_is_close_below_the_largest_eigenvalue():
     assert 0.95 * top <= est <= 1.0000001 * top
 
 
-def _channel_errors(kind, factor):
-    if kind == "couette":
-        sc = channel(20, L=L, nu=NU, force=0.0, u_wall=U0)
-        peak, ref = U0, (lambda y, t: an.couette(y, t, L, NU, U0))
-    else:
-        sc = channel(20, L=L, nu=NU, force=F)
-        peak, ref = F * L * L / (8 * NU), (lambda y, t: an.poiseuille(y, t, L, NU, F))
-    sim = Simulation(sc, SolverOptions(shifting=0.0, viscous="rkc"))
-    dt = factor * sim.opt.beta_t * sc.dx ** 2 / sc.nu
-    assert dt < sim.stable_dt()      # below the acoustic limit: the viscous one is gone
-    errs = []
-    for T in TIMES:
-        while sim.t < T * (1 - 1e-12):
-            sim.step(min(dt, T - sim.t))
-        f = sim.fluid()
-        errs.append(float(np.max(np.abs(f["u"] - ref(f["y"], T)))) / peak)
-    return errs
-
-
 # Measured errors at t = 0.02, 0.05, 0.1, 0.2, 1 s (% of the peak velocity):
 #   Couette 10x     3.32 0.88 0.45 0.27 0.00     (backward Euler 3.6 at t = 0.02)
 #   Poiseuille 10x  0.31 0.43 0.57 0.45 0.05     (backward Euler 1.1)
@@ -130,36 +106,10 @@ def _channel_errors(kind, factor):
     ("couette", 100, (51.4, 24.8, 9.26, 3.59, 0.01)),
 ])
 def test_startup_channel_at_large_steps(kind, factor, bounds):
-    errs = _channel_errors(kind, factor)
+    errs = _channel_errors(kind, factor, viscous="rkc")
     for e, b in zip(errs, bounds):
         assert 100 * e <= 1.1 * b, errs
     assert errs[-1] <= 1e-3, errs      # the steady profile (explicit: 0.05 %)
-
-
-def test_spinup_at_low_re_with_the_acoustic_step():
-    """Re 0.1: the acoustic step is 12x the explicit viscous one; solid-body rotation
-    within 1 % of omega R at t = R^2 / nu (as the implicit step)."""
-    sc = spinup(12, Re=0.1)
-    sim = Simulation(sc, SolverOptions(viscous="rkc"))
-    assert sim.stable_dt() > 10 * sim.opt.beta_t * sc.dx ** 2 / sc.nu
-    sim.run_until(sc.params["spinup_time"])
-    f = sim.fluid()
-    ue, ve = solid_body(f["x"], f["y"], sc.params["omega"])
-    err = np.max(np.hypot(f["u"] - ue, f["v"] - ve)) / (abs(sc.params["omega"]) * sc.params["R"])
-    assert err <= 0.01
-
-
-def test_taylor_couette_at_low_re():
-    """Re 0.05, the acoustic step 12x the viscous one: the steady profile within 0.2 % of
-    omega r1 (the implicit step's bound)."""
-    sc = taylor_couette(12, r1=0.5, r2=1.0, omega=1.0, Re=0.05, spin_up=0.05)
-    sim = Simulation(sc, SolverOptions(viscous="rkc"))
-    assert sim.stable_dt() > 10 * sim.opt.beta_t * sc.dx ** 2 / sc.nu
-    sim.run_until(0.05 + 1.3 * sc.params["diffusion_time"])
-    f = sim.fluid()
-    r = np.hypot(f["x"], f["y"])
-    ut = (-f["u"] * f["y"] + f["v"] * f["x"]) / r
-    assert np.max(np.abs(ut - exact_velocity(r, 1.0, 0.5, 1.0))) < 2e-3 * 0.5
 
 
 def test_resume_continues_bit_for_bit():
