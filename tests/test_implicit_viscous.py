@@ -51,7 +51,7 @@ def test_assembled_laplacian_is_the_explicit_one(scene):
                                      spin_up_rev=0.25), SolverOptions(beta_t=0.4))
     ctx = _context_after(sim, 30)
     s, nf = sim.s, sim.nf
-    _, lap, _ = schemes._grad_lap(ctx, s, np.stack((s.u, s.v)), ())
+    _, lap, _, _ = schemes._grad_lap(ctx, s, np.stack((s.u, s.v)), ())
     A, wall = viscous.system_matrix(ctx, 1.0)        # A = I - L_eff
     cu, cv = viscous.wall_velocity_offsets(ctx, s.u.size)
     nl = ctx.nl

@@ -75,6 +75,35 @@ def test_stage_count_refuses_a_non_finite_step():
             viscous.stages_for(z)
 
 
+def test_stage_laplacian_is_the_fused_pass_one():
+    """The stages' operator (pair coefficients stored by the fused pass, applied with
+    the walls refilled) equals the fused pass's Laplacian (eq. 8) to round-off in the
+    mixer with its moving ghosts; the stored coefficients are laplacian_coefficients'
+    bit for bit, and storing them leaves the pass's own results unchanged."""
+    from sphsolver import operators as op
+    from sphsolver import schemes
+    from sphsolver.scenes.mixer import build_mixer
+    sim = Simulation(build_mixer("circular", "counter", 3.94, particles=800, spin_up_rev=0.25),
+                     SolverOptions(beta_t=0.4))
+    for _ in range(30):
+        sim.step()
+    ctx, s, nf = sim._context(), sim.s, sim.nf
+    schemes._boundary_velocity(ctx, s.u, s.v)
+    nl = ctx.nl
+    args = (nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V, ctx.B, ctx.Bh, ctx.E,
+            np.stack((s.u, s.v, s.p)), s.m, s.rho, np.empty((0, s.u.size)))
+    grad, lap, _ = op.gradient_laplacian(*args)
+    a = np.full(nl.start[nf], np.nan)
+    grad_a, lap_a, _ = op.gradient_laplacian(*args, a)
+    assert np.array_equal(grad, grad_a) and np.array_equal(lap, lap_a)
+    assert np.array_equal(a, viscous.pair_coefficients(ctx))
+    lu, lv = viscous.laplacian_operator(ctx, s, a)(s.u[:nf], s.v[:nf])
+    for got, ref in ((lu, lap[0]), (lv, lap[1])):
+        assert np.max(np.abs(got - ref)) <= 1e-12 * np.max(np.abs(ref))
+    with pytest.raises(ValueError, match="coefficients must hold"):
+        op.gradient_laplacian(*args, np.empty(3))
+
+
 def test_spectral_radius_estimate_is_close_below_the_largest_eigenvalue():
     """Power iteration on the matrix-free Laplacian with its walls against eigs of the
     assembled one (the channel: largest |lambda| dx^2 = 4.12, measured)."""

@@ -248,7 +248,8 @@ def laplacian_e(nf, start, nbr, rx, ry, r, gx, gy, V, Bh):
 MAX_FUSED = 4  # fields that gradient_laplacian handles in one pass
 
 
-def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc):
+def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
+                       coefficients=None):
     """Corrected gradient (eq. 4) and Fatehi-Manzari Laplacian (eq. 8) in one pass.
 
     [SSF2014, eq. 4], [SSF2014, eq. 8], [BL1999], [FM2011]
@@ -260,7 +261,10 @@ def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho
     :func:`laplacian`, in another order).  f: (nfield, n), nfield <= 4; returns
     grad (nfield, nf, 2) and lap (nfield, nf), and the conservative Laplacian
     (:func:`laplacian_conservative` [CM1999], with masses m and densities rho)
-    of the rows of fc (nc, n), nc <= 1, as lapc (nc, nf).
+    of the rows of fc (nc, n), nc <= 1, as lapc (nc, nf).  ``coefficients``, an
+    array of start[nf] if given, receives the pair coefficients of
+    :func:`laplacian_coefficients` (bit for bit the same), at the cost of one
+    store per pair.
     """
     if not 1 <= f.shape[0] <= MAX_FUSED or fc.shape[0] > 1:
         raise ValueError(f"gradient_laplacian: 1-{MAX_FUSED} fields and at most one "
@@ -268,21 +272,28 @@ def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho
     grad = np.zeros((f.shape[0], nf, 2))
     lap = np.zeros((f.shape[0], nf))
     lapc = np.zeros((fc.shape[0], nf))
+    a = np.empty(0) if coefficients is None else coefficients
+    if a.size not in (0, start[nf]):
+        raise ValueError(f"gradient_laplacian: coefficients must hold {start[nf]} pairs, "
+                         f"got {a.size}")
     _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
-                        grad, lap, lapc)
+                        grad, lap, lapc, a)
     return grad, lap, lapc
 
 
 @nb.njit(cache=True, parallel=True, fastmath=FASTMATH_ORDERED)
 def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
-                        grad, lap, lapc):
+                        grad, lap, lapc, a):
     # scalar accumulators for up to four fields: twice as fast as summing
     # into the output arrays (the field count is loop-invariant, so its
     # branches cost nothing)
     nfield = f.shape[0]
     nc = fc.shape[0]
+    store = a.size > 0
     for i in nb.prange(nf):
         h11 = Bh[i, 0]; h12 = Bh[i, 1]; h22 = Bh[i, 2]
+        q1 = E[i, 0] * B[i, 0] + E[i, 1] * B[i, 2]     # B_i^T E_i, for the coefficients
+        q2 = E[i, 0] * B[i, 1] + E[i, 1] * B[i, 3]
         s0x = s0y = s0l = s1x = s1y = s1l = s2x = s2y = s2l = s3x = s3y = s3l = sc = 0.0
         f0 = f[0, i]
         f1 = f[1, i] if nfield > 1 else 0.0
@@ -301,6 +312,8 @@ def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rh
             wx = vj * gx[k]
             wy = vj * gy[k]
             cinv = (h11 * ex * wx + h12 * (ex * wy + ey * wx) + h22 * ey * wy) * inv
+            if store:
+                a[k] = -2.0 * (cinv + q1 * wx + q2 * wy)
             d = f[0, j] - f0
             s0x += d * wx
             s0y += d * wy
@@ -503,6 +516,32 @@ def laplacian_coefficients(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E):
             cinv = (h11 * ex * wx + h12 * (ex * wy + ey * wx) + h22 * ey * wy) * inv
             a[k] = -2.0 * (cinv + q1 * wx + q2 * wy)
     return a
+
+
+@nb.njit(cache=True, parallel=True)
+def laplacian_apply(nf, start, nbr, a, u, v):
+    """(lap u, lap v)_i = sum_k a_k ((u, v)_j - (u, v)_i) (eq. 8) with the pair
+    coefficients of :func:`laplacian_coefficients`: two arrays of nf.
+    [SSF2014, eq. 8], [FM2011]
+
+    One load and two multiply-adds per pair: the Runge-Kutta-Chebyshev stages
+    (sphsolver.viscous) apply the step's Laplacian several times, at about a
+    third of the cost of a :func:`gradient_laplacian` pass.
+    """
+    lu = np.empty(nf)
+    lv = np.empty(nf)
+    for i in nb.prange(nf):
+        ui = u[i]
+        vi = v[i]
+        su = 0.0
+        sv = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            su += a[k] * (u[j] - ui)
+            sv += a[k] * (v[j] - vi)
+        lu[i] = su
+        lv[i] = sv
+    return lu, lv
 
 
 @nb.njit(cache=True)

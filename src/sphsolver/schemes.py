@@ -60,11 +60,16 @@ from . import viscous
 
 def _grad_lap(ctx, s, fields, conservative):
     """Corrected gradient (eq. 4) [BL1999] and Laplacian (eq. 8) [FM2011] of the
-    rows of ``fields``; conservative Laplacian [CM1999] of ``conservative``."""
+    rows of ``fields``; conservative Laplacian [CM1999] of ``conservative``; and,
+    for the RKC viscous step's later stages, the Laplacian's pair coefficients
+    (None without it)."""
     nl = ctx.nl
     fc = np.stack(conservative) if conservative else np.empty((0, s.u.size))
-    return op.gradient_laplacian(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
-                                 ctx.V, ctx.B, ctx.Bh, ctx.E, fields, s.m, s.rho, fc)
+    a = np.empty(nl.start[ctx.nf]) if ctx.chebyshev is not None else None
+    grads, laps, lapc = op.gradient_laplacian(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.r,
+                                              nl.gx, nl.gy, ctx.V, ctx.B, ctx.Bh, ctx.E,
+                                              fields, s.m, s.rho, fc, a)
+    return grads, laps, lapc, a
 
 
 def _grad(ctx, fields):
@@ -93,12 +98,13 @@ def _divergence(ctx, u, v):
     return op.divergence(ctx.nf, nl.start, nl.j, nl.gx, nl.gy, ctx.V, ctx.B, u, v)
 
 
-def _viscous_update(ctx, s, dt, lap_u, lap_v):
+def _viscous_update(ctx, s, dt, lap_u, lap_v, coefficients=None):
     """V* = V^n + dt (g + nu lap V^n) [SSF2014, eq. 20], Laplacian [FM2011];
     or, with ctx.implicit_viscous, (I - dt nu L) V* = V^n + dt g (sphsolver.viscous);
     or, with ctx.chebyshev, by Runge-Kutta-Chebyshev stages (viscous.rkc_update)."""
     if ctx.chebyshev is not None:
-        us, vs, _ = viscous.rkc_update(ctx, s, dt, (lap_u, lap_v), ctx.chebyshev)
+        us, vs, _ = viscous.rkc_update(ctx, s, dt, (lap_u, lap_v), ctx.chebyshev,
+                                       coefficients)
         return us, vs
     if ctx.implicit_viscous:
         us, vs, _ = viscous.implicit_update(ctx, s, dt, ctx.viscous_rtol, ctx.viscous_theta,
@@ -290,8 +296,8 @@ def step_recoupled(ctx, s, dt, extra=(), conservative=()):
     _boundary_velocity(ctx, s.u, s.v)
     _boundary_pressure(ctx, s.p, s.rho)
     fields = np.stack((s.u, s.v, s.p, *extra))
-    grads, laps, lapc = _grad_lap(ctx, s, fields, conservative)
-    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1])
+    grads, laps, lapc, coefficients = _grad_lap(ctx, s, fields, conservative)
+    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1], coefficients)
     ufull = s.u.copy()
     vfull = s.v.copy()
     ufull[:nf] = us
@@ -312,8 +318,8 @@ def step_standard(ctx, s, dt, extra=(), conservative=()):
     """
     _boundary_velocity(ctx, s.u, s.v)
     fields = np.stack((s.u, s.v, *extra))
-    grads, laps, lapc = _grad_lap(ctx, s, fields, conservative)
-    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1])
+    grads, laps, lapc, coefficients = _grad_lap(ctx, s, fields, conservative)
+    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1], coefficients)
     rho_new = STANDARD_DENSITY(DensityInputs(ctx, s, dt, s.rho[:ctx.nf], grads[0], grads[1]))
     return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
             + (grads[2:], laps[2:], lapc))

@@ -77,14 +77,20 @@ class ViscousSolveFailed(RuntimeError):
                          f"residual {residual:.3g} after {iterations} iterations")
 
 
+def pair_coefficients(ctx):
+    """The step's Laplacian (eq. 8) as pair coefficients (operators.laplacian_coefficients)."""
+    nl = ctx.nl
+    return op.laplacian_coefficients(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
+                                     ctx.V, ctx.B, ctx.Bh, ctx.E)
+
+
 def system_matrix(ctx, scale):
     """A = I - scale L_eff (CSR), assembled in one Numba pass (operators.implicit_viscous_matrix),
     and wall(c) = L_fb c, the boundary particles' part of L for wall values c."""
     nl, nf = ctx.nl, ctx.nf
     start = nl.start
     m = int(start[nf])
-    a = op.laplacian_coefficients(nf, start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V,
-                                  ctx.B, ctx.Bh, ctx.E)
+    a = pair_coefficients(ctx)
     g = (bc.velocity_coupling(nf, start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth)
          if ctx.bnx.size else np.zeros(0))
     indptr, indices, data = op.implicit_viscous_matrix(nf, start, nl.j, a, g, nl.w, scale)
@@ -225,20 +231,22 @@ def damping_for(s, z, largest=RKC_MAX_DAMPING):
     return lo
 
 
-def _laplacian_of(ctx, s, u, v):
-    """nu-free velocity Laplacian (eq. 8) of fluid (u, v): walls and ghosts from eq. 36."""
+def laplacian_operator(ctx, s, a):
+    """(u, v) -> nu-free velocity Laplacian (eq. 8) of fluid (u, v), with the wall
+    and ghost velocities of eq. 36 filled from them: the pair coefficients ``a``
+    of the step applied (operators.laplacian_apply) to one work array."""
     nf = ctx.nf
+    nl = ctx.nl
     uf = s.u.copy()
     vf = s.v.copy()
-    uf[:nf] = u
-    vf[:nf] = v
-    nl = ctx.nl
-    bc.boundary_velocity(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth,
-                         ctx.bu, ctx.bv, ctx.bomega, uf, vf)
-    _, lap, _ = op.gradient_laplacian(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy,
-                                      ctx.V, ctx.B, ctx.Bh, ctx.E, np.stack((uf, vf)), s.m,
-                                      s.rho, np.empty((0, uf.size)))
-    return lap[0], lap[1]
+
+    def lap(u, v):
+        uf[:nf] = u
+        vf[:nf] = v
+        bc.boundary_velocity(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
+                             ctx.bdepth, ctx.bu, ctx.bv, ctx.bomega, uf, vf)
+        return op.laplacian_apply(nf, nl.start, nl.j, a, uf, vf)
+    return lap
 
 
 class SpectralRadius:
@@ -258,16 +266,18 @@ class SpectralRadius:
     def due(self):
         return self.value is None or self.step is None or self.now - self.step >= RADIUS_EVERY
 
-    def get(self, ctx, s):
+    def get(self, ctx, s, a):
         if self.due():
-            self.value = self.estimate(ctx, s)
+            self.value = self.estimate(ctx, s, a)
             self.step = self.now
         return self.value
 
     @staticmethod
-    def estimate(ctx, s, iterations=POWER_ITERATIONS):
+    def estimate(ctx, s, a=None, iterations=POWER_ITERATIONS):
+        """rho(L) for the step's pair coefficients ``a`` (computed if None), walls at rest."""
         nb = ctx.bu.size
         still = replace(ctx, bu=np.zeros(nb), bv=np.zeros(nb), bomega=np.zeros(nb))
+        lap = laplacian_operator(still, s, pair_coefficients(ctx) if a is None else a)
         x = np.random.default_rng(0).standard_normal((2, ctx.nf))
         radius = 0.0
         for _ in range(iterations):
@@ -275,7 +285,7 @@ class SpectralRadius:
             if not norm > 0.0:         # L x = 0: no coupling at all
                 return 0.0
             x /= norm
-            x = np.stack(_laplacian_of(still, s, x[0], x[1]))
+            x = np.stack(lap(x[0], x[1]))
             radius = float(np.linalg.norm(x))
         return radius
 
@@ -300,20 +310,24 @@ def chebyshev_stages(y0, f0, rate, dt, nstage, damping=None):
     return cur
 
 
-def rkc_update(ctx, s, dt, lap, radius):
+def rkc_update(ctx, s, dt, lap, radius, a=None):
     """V* by :func:`chebyshev_stages` for dV/dt = F(V) = g + nu L V (eqs. 20-21 with
     the Laplacian of eq. 8, walls of eq. 36 at t^n), with the fewest stages that
     cover RKC_SAFETY x dt nu rho(L).  lap: (L u^n, L v^n) from the scheme's
     operator pass (F(V^n) costs nothing); radius: the Simulation's
-    :class:`SpectralRadius` (re-estimated when due).  Returns (us, vs, stages).
+    :class:`SpectralRadius` (re-estimated when due); a: the step's pair
+    coefficients of L, as the scheme's operator pass stored them (computed if
+    None); the later stages apply them.  Returns (us, vs, stages).
     """
     nf = ctx.nf
-    z = RKC_SAFETY * dt * ctx.nu * radius.get(ctx, s)
+    a = pair_coefficients(ctx) if a is None else a
+    z = RKC_SAFETY * dt * ctx.nu * radius.get(ctx, s, a)
     nstage = stages_for(z)
     g = ctx.g
+    laplacian = laplacian_operator(ctx, s, a)
 
     def rate(vel):
-        lu, lv = _laplacian_of(ctx, s, vel[0], vel[1])
+        lu, lv = laplacian(vel[0], vel[1])
         return g[0] + ctx.nu * lu, g[1] + ctx.nu * lv
 
     f0 = (g[0] + ctx.nu * lap[0], g[1] + ctx.nu * lap[1])
