@@ -1,7 +1,7 @@
 """The Runge-Kutta-Chebyshev viscous step (sphsolver.viscous, SolverOptions(viscous="rkc")).
 
 Its polynomial (exact properties), the stage recurrence against it, the
-spectral-radius estimate against eigs of the assembled Laplacian, the
+bound on the spectral radius against eigs of the assembled Laplacian, the
 analytical start-up flows at 10 and 100 times the explicit step, and a resume
 that continues bit for bit.  Spin-up and Taylor-Couette at low Re with the
 acoustic step run for both steps in tests/test_implicit_viscous.py.  The start-up errors are in the README ("The micromixer regime")
@@ -64,7 +64,8 @@ def test_stages_apply_the_polynomial(s, damping):
     lam = -np.array([0.0, 0.3, 2.0, 7.0, 0.9 * viscous.stability_interval(s, damping)])
     y0 = (np.ones_like(lam), np.full_like(lam, 2.0))
     f0 = (lam * y0[0], lam * y0[1])
-    ys = viscous.chebyshev_stages(y0, f0, lambda y: (lam * y[0], lam * y[1]), 1.0, s, damping)
+    ys = viscous.chebyshev_stages(y0, f0, viscous.linear_stage(lambda y: (lam * y[0], lam * y[1])),
+                                  1.0, s, damping)
     np.testing.assert_allclose(ys[0], _R(s, lam, damping), rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(ys[1], 2.0 * _R(s, lam, damping), rtol=1e-12, atol=1e-14)
 
@@ -75,11 +76,12 @@ def test_stage_count_refuses_a_non_finite_step():
             viscous.stages_for(z)
 
 
-def test_stage_laplacian_is_the_fused_pass_one():
-    """The stages' operator (pair coefficients stored by the fused pass, applied with
-    the walls refilled) equals the fused pass's Laplacian (eq. 8) to round-off in the
-    mixer with its moving ghosts; the stored coefficients are laplacian_coefficients'
-    bit for bit, and storing them leaves the pass's own results unchanged."""
+def test_stage_is_the_fused_pass_laplacian():
+    """A stage (pair coefficients stored by the fused pass, applied with the walls
+    refilled) equals the stage recurrence on the fused pass's Laplacian (eq. 8) to
+    round-off in the mixer with its moving ghosts; the stored coefficients are
+    laplacian_coefficients' bit for bit, and storing them leaves the pass's own
+    results unchanged."""
     from sphsolver import operators as op
     from sphsolver import schemes
     from sphsolver.scenes.mixer import build_mixer
@@ -93,46 +95,72 @@ def test_stage_laplacian_is_the_fused_pass_one():
     args = (nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V, ctx.B, ctx.Bh, ctx.E,
             np.stack((s.u, s.v, s.p)), s.m, s.rho, np.empty((0, s.u.size)))
     grad, lap, _ = op.gradient_laplacian(*args)
-    a = np.full(nl.start[nf], np.nan)
-    grad_a, lap_a, _ = op.gradient_laplacian(*args, a)
+    a, rows = np.full(nl.start[nf], np.nan), np.full(nf, np.nan)
+    grad_a, lap_a, _ = op.gradient_laplacian(*args, a, viscous.norm_weights(ctx), rows)
     assert np.array_equal(grad, grad_a) and np.array_equal(lap, lap_a)
     assert np.array_equal(a, viscous.pair_coefficients(ctx))
-    lu, lv = viscous.laplacian_operator(ctx, s, a)(s.u[:nf], s.v[:nf])
-    for got, ref in ((lu, lap[0]), (lv, lap[1])):
-        assert np.max(np.abs(got - ref)) <= 1e-12 * np.max(np.abs(ref))
-    with pytest.raises(ValueError, match="coefficients must hold"):
-        op.gradient_laplacian(*args, np.empty(3))
+    assert np.all(np.isfinite(rows))
+    # a stage mu Y1 + nu Y0 + c (g + nu L Y1), walls refilled from Y1 = V^n
+    mu, nu_, c = 1.3, -0.3, 0.7 * sim.dt
+    prev = (0.5 * s.u[:nf], -0.25 * s.v[:nf])
+    got = viscous.stage_operator(ctx, s, a)((s.u[:nf].copy(), s.v[:nf].copy()), prev, mu, nu_, c)
+    for q in range(2):
+        vel = (s.u, s.v)[q][:nf]
+        ref = mu * vel + nu_ * prev[q] + c * (ctx.g[q] + ctx.nu * lap[q])
+        assert np.max(np.abs(got[q] - ref)) <= 1e-12 * np.max(np.abs(ref))
+    with pytest.raises(ValueError, match="coefficients, weights and row_bounds must hold"):
+        op.gradient_laplacian(*args, np.empty(3), viscous.norm_weights(ctx), rows)
 
 
-def test_spectral_radius_estimate_is_close_below_the_largest_eigenvalue():
-    """Power iteration on the matrix-free Laplacian with its walls against eigs of the
-    assembled one (the channel: largest |lambda| dx^2 = 4.12, measured)."""
-    sim = Simulation(channel(20, L=L, nu=NU, force=0.0, u_wall=U0), SolverOptions(shifting=0.0))
-    sim.step()
-    ctx = sim._context()
-    A, _ = viscous.system_matrix(ctx, 1.0)
-    lap = sp.identity(sim.nf, format="csr") - A
-    top = float(np.max(np.abs(spla.eigs(lap, k=3, which="LM", return_eigenvectors=False,
-                                        tol=1e-8, maxiter=20000))))
-    est = viscous.SpectralRadius.estimate(ctx, sim.s)
-    # power iteration approaches |lambda|max from below (here within 2 %); the
-    # stage count's safety factor 1.25 covers that shortfall
-    assert 0.95 * top <= est <= 1.0000001 * top
+def _largest_eigenvalue(ctx, nf):
+    A, _ = viscous.system_matrix(ctx, 1.0)          # A = I - L_eff
+    lap = sp.identity(nf, format="csr") - A
+    return lap, float(np.max(np.abs(spla.eigs(lap, k=3, which="LM", return_eigenvectors=False,
+                                              tol=1e-8, maxiter=20000))))
+
+
+@pytest.mark.parametrize("scene", ["channel", "mixer"])
+def test_norm_bound_covers_the_largest_eigenvalue(scene):
+    """The stage count's bound (the fused pass's row bounds) is >= the exact
+    ||L_eff||_inf of the assembled Laplacian with its walls (the triangle inequality
+    it rests on), and so >= rho(L_eff) from eigs, at several steps; and not
+    wasteful: measured 1.41-1.50 rho in these scenes (the channel's largest
+    |lambda| dx^2 = 4.12)."""
+    from dataclasses import replace
+
+    from sphsolver import schemes
+    if scene == "channel":
+        sim = Simulation(channel(20, L=L, nu=NU, force=0.0, u_wall=U0), SolverOptions(shifting=0.0))
+    else:
+        from sphsolver.scenes.mixer import build_mixer
+        sim = Simulation(build_mixer("circular", "co", 0.01, particles=800, spin_up_rev=0.25),
+                         SolverOptions(beta_t=0.4, viscous="rkc"))
+    for block in range(3):
+        for _ in range(20):
+            sim.step()
+        ctx = replace(sim._context(), chebyshev=True)
+        s = sim.s
+        schemes._boundary_velocity(ctx, s.u, s.v)
+        _, _, _, (_, bound) = schemes._grad_lap(ctx, s, np.stack((s.u, s.v)), ())
+        lap, top = _largest_eigenvalue(ctx, sim.nf)
+        exact = float(np.max(np.abs(lap).sum(axis=1)))
+        assert exact * (1 - 1e-12) <= bound <= 1.2 * exact
+        assert top <= bound <= 1.6 * top
 
 
 # Measured errors at t = 0.02, 0.05, 0.1, 0.2, 1 s (% of the peak velocity):
-#   Couette 10x     3.32 0.88 0.45 0.27 0.00     (backward Euler 3.6 at t = 0.02)
-#   Poiseuille 10x  0.31 0.43 0.57 0.45 0.05     (backward Euler 1.1)
-#   Poiseuille 100x 2.84 3.20 4.84 4.04 0.05     (backward Euler 6.0)
-#   Couette 100x    51.4 24.8 9.26 3.59 0.003    (backward Euler 12.3 / 6.8 / 5.1 / 3.6)
+#   Couette 10x     5.45 0.94 0.48 0.29 0.00     (backward Euler 3.6 at t = 0.02)
+#   Poiseuille 10x  0.35 0.46 0.61 0.48 0.05     (backward Euler 1.1)
+#   Poiseuille 100x 2.24 2.78 4.74 4.17 0.06     (backward Euler 6.0)
+#   Couette 100x    34.0 12.3 5.70 3.25 0.06     (backward Euler 12.3 / 6.8 / 5.1 / 3.6)
 # RKC is not L-stable: the one 0.02 s step from the Couette wall's impulsive
 # start at 100x leaves its stiffest modes damped only by 1 / T_s(w0).  The
 # bounds are the measured values plus 10 %.
 @pytest.mark.parametrize("kind, factor, bounds", [
-    ("couette", 10, (3.32, 0.88, 0.45, 0.27, 0.01)),
-    ("poiseuille", 10, (0.31, 0.43, 0.57, 0.45, 0.05)),
-    ("poiseuille", 100, (2.84, 3.20, 4.84, 4.04, 0.05)),
-    ("couette", 100, (51.4, 24.8, 9.26, 3.59, 0.01)),
+    ("couette", 10, (5.45, 0.94, 0.48, 0.29, 0.01)),
+    ("poiseuille", 10, (0.35, 0.46, 0.61, 0.48, 0.05)),
+    ("poiseuille", 100, (2.24, 2.78, 4.74, 4.17, 0.06)),
+    ("couette", 100, (34.0, 12.3, 5.70, 3.25, 0.06)),
 ])
 def test_startup_channel_at_large_steps(kind, factor, bounds):
     errs = _channel_errors(kind, factor, viscous="rkc")
@@ -142,7 +170,7 @@ def test_startup_channel_at_large_steps(kind, factor, bounds):
 
 
 def test_resume_continues_bit_for_bit():
-    """The spectral radius (and so the stage count) comes back with the checkpoint."""
+    """Nothing of the RKC step is kept between steps: a restored run continues bit for bit."""
     def make():
         return Simulation(channel(20, L=L, nu=NU, force=F), SolverOptions(viscous="rkc"))
     dt = 10 * 0.25 * (L / 20) ** 2 / NU
@@ -150,7 +178,6 @@ def test_resume_continues_bit_for_bit():
     for _ in range(7):
         a.step(dt)
     ck = {k: np.copy(v) for k, v in a.checkpoint().items()}
-    assert "rkc_spectral_radius" in ck
     b = make()
     b.restore(ck)
     for sim in (a, b):

@@ -249,7 +249,7 @@ MAX_FUSED = 4  # fields that gradient_laplacian handles in one pass
 
 
 def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
-                       coefficients=None):
+                       coefficients=None, weights=None, row_bounds=None):
     """Corrected gradient (eq. 4) and Fatehi-Manzari Laplacian (eq. 8) in one pass.
 
     [SSF2014, eq. 4], [SSF2014, eq. 8], [BL1999], [FM2011]
@@ -261,10 +261,19 @@ def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho
     :func:`laplacian`, in another order).  f: (nfield, n), nfield <= 4; returns
     grad (nfield, nf, 2) and lap (nfield, nf), and the conservative Laplacian
     (:func:`laplacian_conservative` [CM1999], with masses m and densities rho)
-    of the rows of fc (nc, n), nc <= 1, as lapc (nc, nf).  ``coefficients``, an
-    array of start[nf] if given, receives the pair coefficients of
-    :func:`laplacian_coefficients` (bit for bit the same), at the cost of one
-    store per pair.
+    of the rows of fc (nc, n), nc <= 1, as lapc (nc, nf).
+
+    ``coefficients``, an array of start[nf] if given, receives the pair
+    coefficients a_k of :func:`laplacian_coefficients` (bit for bit the same),
+    and ``row_bounds`` (nf) a bound on each row's absolute sum of the Laplacian
+    with its walls, L_eff (eq. 8 with eq. 36 inside): a boundary j takes
+    u_j = c_j - g_j sum_f W_jf u_f (boundaries.velocity_coupling), entries whose
+    absolute values sum to weights[j] = g_j sum_f W_jf (weights: 1 for fluid j),
+    so that by the triangle inequality
+        sum_j |L_eff,ij| <= |sum_k a_k| + sum_k |a_k| weights[j],
+    and max(row_bounds) >= ||L_eff||_inf >= rho(L_eff): what the
+    Runge-Kutta-Chebyshev stages (sphsolver.viscous) need, for two loads and
+    two multiply-adds per pair.
     """
     if not 1 <= f.shape[0] <= MAX_FUSED or fc.shape[0] > 1:
         raise ValueError(f"gradient_laplacian: 1-{MAX_FUSED} fields and at most one "
@@ -272,18 +281,22 @@ def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho
     grad = np.zeros((f.shape[0], nf, 2))
     lap = np.zeros((f.shape[0], nf))
     lapc = np.zeros((fc.shape[0], nf))
-    a = np.empty(0) if coefficients is None else coefficients
-    if a.size not in (0, start[nf]):
-        raise ValueError(f"gradient_laplacian: coefficients must hold {start[nf]} pairs, "
-                         f"got {a.size}")
+    if coefficients is None:
+        a, wt, rows = np.empty(0), np.empty(0), np.empty(0)
+    else:
+        a, wt, rows = coefficients, weights, row_bounds
+        if (a.size, wt.size, rows.size) != (start[nf], f.shape[1], nf):
+            raise ValueError(f"gradient_laplacian: coefficients, weights and row_bounds must "
+                             f"hold {start[nf]}, {f.shape[1]} and {nf} values, got {a.size}, "
+                             f"{wt.size} and {rows.size}")
     _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
-                        grad, lap, lapc, a)
+                        grad, lap, lapc, a, wt, rows)
     return grad, lap, lapc
 
 
 @nb.njit(cache=True, parallel=True, fastmath=FASTMATH_ORDERED)
 def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho, fc,
-                        grad, lap, lapc, a):
+                        grad, lap, lapc, a, wt, rows):
     # scalar accumulators for up to four fields: twice as fast as summing
     # into the output arrays (the field count is loop-invariant, so its
     # branches cost nothing)
@@ -294,6 +307,7 @@ def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rh
         h11 = Bh[i, 0]; h12 = Bh[i, 1]; h22 = Bh[i, 2]
         q1 = E[i, 0] * B[i, 0] + E[i, 1] * B[i, 2]     # B_i^T E_i, for the coefficients
         q2 = E[i, 0] * B[i, 1] + E[i, 1] * B[i, 3]
+        adiag = aoff = 0.0
         s0x = s0y = s0l = s1x = s1y = s1l = s2x = s2y = s2l = s3x = s3y = s3l = sc = 0.0
         f0 = f[0, i]
         f1 = f[1, i] if nfield > 1 else 0.0
@@ -313,7 +327,10 @@ def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rh
             wy = vj * gy[k]
             cinv = (h11 * ex * wx + h12 * (ex * wy + ey * wx) + h22 * ey * wy) * inv
             if store:
-                a[k] = -2.0 * (cinv + q1 * wx + q2 * wy)
+                ak = -2.0 * (cinv + q1 * wx + q2 * wy)
+                a[k] = ak
+                adiag += ak
+                aoff += abs(ak) * wt[j]
             d = f[0, j] - f0
             s0x += d * wx
             s0y += d * wy
@@ -355,6 +372,8 @@ def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rh
             lap[q, i] = 2.0 * (sl - (e1 * gfx + e2 * gfy))
         if nc:
             lapc[0, i] = sc
+        if store:
+            rows[i] = abs(adiag) + aoff
 
 
 @nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
@@ -519,17 +538,20 @@ def laplacian_coefficients(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E):
 
 
 @nb.njit(cache=True, parallel=True)
-def laplacian_apply(nf, start, nbr, a, u, v):
-    """(lap u, lap v)_i = sum_k a_k ((u, v)_j - (u, v)_i) (eq. 8) with the pair
-    coefficients of :func:`laplacian_coefficients`: two arrays of nf.
-    [SSF2014, eq. 8], [FM2011]
+def rkc_stage(nf, start, nbr, a, u, v, pu, pv, mu, nu_, c, gx, gy, nu):
+    """One Runge-Kutta-Chebyshev stage [VHS1980] of dV/dt = g + nu L V, L the
+    Fatehi-Manzari Laplacian (eq. 8) as the pair coefficients ``a`` of
+    :func:`laplacian_coefficients`, lap u_i = sum_k a_k (u_j - u_i):
 
-    One load and two multiply-adds per pair: the Runge-Kutta-Chebyshev stages
-    (sphsolver.viscous) apply the step's Laplacian several times, at about a
-    third of the cost of a :func:`gradient_laplacian` pass.
+        Y_j = mu Y_{j-1} + nu_ Y_{j-2} + c (g + nu L Y_{j-1})
+
+    with Y_{j-1} = (u, v) (all particles: walls and ghosts filled) and
+    Y_{j-2} = (pu, pv) (fluid).  Returns the fluid's two arrays of nf.  One load
+    and two multiply-adds per pair, the combination in the same pass (the same
+    operations in the same order as the numpy expression).
     """
-    lu = np.empty(nf)
-    lv = np.empty(nf)
+    ou = np.empty(nf)
+    ov = np.empty(nf)
     for i in nb.prange(nf):
         ui = u[i]
         vi = v[i]
@@ -539,9 +561,9 @@ def laplacian_apply(nf, start, nbr, a, u, v):
             j = nbr[k]
             su += a[k] * (u[j] - ui)
             sv += a[k] * (v[j] - vi)
-        lu[i] = su
-        lv[i] = sv
-    return lu, lv
+        ou[i] = mu * ui + nu_ * pu[i] + c * (gx + nu * su)
+        ov[i] = mu * vi + nu_ * pv[i] + c * (gy + nu * sv)
+    return ou, ov
 
 
 @nb.njit(cache=True)

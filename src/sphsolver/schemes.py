@@ -61,15 +61,20 @@ from . import viscous
 def _grad_lap(ctx, s, fields, conservative):
     """Corrected gradient (eq. 4) [BL1999] and Laplacian (eq. 8) [FM2011] of the
     rows of ``fields``; conservative Laplacian [CM1999] of ``conservative``; and,
-    for the RKC viscous step's later stages, the Laplacian's pair coefficients
-    (None without it)."""
-    nl = ctx.nl
+    for the RKC viscous step, the Laplacian's pair coefficients and the bound on
+    its norm with the walls inside (None without it)."""
+    nl, nf = ctx.nl, ctx.nf
     fc = np.stack(conservative) if conservative else np.empty((0, s.u.size))
-    a = np.empty(nl.start[ctx.nf]) if ctx.chebyshev is not None else None
-    grads, laps, lapc = op.gradient_laplacian(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.r,
+    store = {}
+    if ctx.chebyshev:
+        store = dict(coefficients=np.empty(nl.start[nf]), weights=viscous.norm_weights(ctx),
+                     row_bounds=np.empty(nf))
+    grads, laps, lapc = op.gradient_laplacian(nf, nl.start, nl.j, nl.rx, nl.ry, nl.r,
                                               nl.gx, nl.gy, ctx.V, ctx.B, ctx.Bh, ctx.E,
-                                              fields, s.m, s.rho, fc, a)
-    return grads, laps, lapc, a
+                                              fields, s.m, s.rho, fc, **store)
+    rkc = ((store["coefficients"], float(store["row_bounds"].max(initial=0.0)))
+           if store else None)
+    return grads, laps, lapc, rkc
 
 
 def _grad(ctx, fields):
@@ -98,13 +103,12 @@ def _divergence(ctx, u, v):
     return op.divergence(ctx.nf, nl.start, nl.j, nl.gx, nl.gy, ctx.V, ctx.B, u, v)
 
 
-def _viscous_update(ctx, s, dt, lap_u, lap_v, coefficients=None):
+def _viscous_update(ctx, s, dt, lap_u, lap_v, rkc=None):
     """V* = V^n + dt (g + nu lap V^n) [SSF2014, eq. 20], Laplacian [FM2011];
     or, with ctx.implicit_viscous, (I - dt nu L) V* = V^n + dt g (sphsolver.viscous);
     or, with ctx.chebyshev, by Runge-Kutta-Chebyshev stages (viscous.rkc_update)."""
-    if ctx.chebyshev is not None:
-        us, vs, _ = viscous.rkc_update(ctx, s, dt, (lap_u, lap_v), ctx.chebyshev,
-                                       coefficients)
+    if ctx.chebyshev:
+        us, vs, _ = viscous.rkc_update(ctx, s, dt, (lap_u, lap_v), *rkc)
         return us, vs
     if ctx.implicit_viscous:
         us, vs, _ = viscous.implicit_update(ctx, s, dt, ctx.viscous_rtol, ctx.viscous_theta,
@@ -296,8 +300,8 @@ def step_recoupled(ctx, s, dt, extra=(), conservative=()):
     _boundary_velocity(ctx, s.u, s.v)
     _boundary_pressure(ctx, s.p, s.rho)
     fields = np.stack((s.u, s.v, s.p, *extra))
-    grads, laps, lapc, coefficients = _grad_lap(ctx, s, fields, conservative)
-    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1], coefficients)
+    grads, laps, lapc, rkc = _grad_lap(ctx, s, fields, conservative)
+    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1], rkc)
     ufull = s.u.copy()
     vfull = s.v.copy()
     ufull[:nf] = us
@@ -318,8 +322,8 @@ def step_standard(ctx, s, dt, extra=(), conservative=()):
     """
     _boundary_velocity(ctx, s.u, s.v)
     fields = np.stack((s.u, s.v, *extra))
-    grads, laps, lapc, coefficients = _grad_lap(ctx, s, fields, conservative)
-    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1], coefficients)
+    grads, laps, lapc, rkc = _grad_lap(ctx, s, fields, conservative)
+    us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1], rkc)
     rho_new = STANDARD_DENSITY(DensityInputs(ctx, s, dt, s.rho[:ctx.nf], grads[0], grads[1]))
     return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
             + (grads[2:], laps[2:], lapc))

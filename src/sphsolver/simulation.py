@@ -19,7 +19,7 @@ from .boundaries import boundary_scalar, wall_clearance
 from .motion import Fixed
 from .options import SolverOptions  # noqa: F401  (re-exported: sphsolver.simulation.SolverOptions)
 from .kernel import wendland_w
-from .viscous import Preconditioner, SpectralRadius, ViscousSolveFailed
+from .viscous import Preconditioner, ViscousSolveFailed
 from .shifting import ANTI_CLUMPING, apply_shift, concentration_gradient, shift_vector
 
 
@@ -81,7 +81,7 @@ class _Context:
     viscous_theta: float = 1.0      # 1: backward Euler, 0.5: Crank-Nicolson
     viscous_preconditioner: object = None  # its viscous.Preconditioner, kept by the Simulation
     viscous_refresh: bool = True    # refactorise it this step (particles re-ordered)
-    chebyshev: object = None        # viscous.SpectralRadius: the RKC viscous predictor; None: not it
+    chebyshev: bool = False         # the RKC viscous predictor (viscous.rkc_update)
 
 
 @nb.njit(cache=True)
@@ -198,7 +198,6 @@ class Simulation:
         self.bdepth = np.concatenate([b.depth for b in bset]) if bset else np.zeros(0)
         self._nl = None  # last neighbour list
         self._preconditioner = Preconditioner()   # implicit viscous step
-        self._radius = SpectralRadius()            # RKC viscous step
         self.clearance_acted = 0   # particle-steps the wall clearance limited (diagnostic)
         # placed state of the boundary particles; bodies at rest are placed once
         self._bstate = np.zeros((9, nbnd))
@@ -277,9 +276,7 @@ class Simulation:
     def _viscous_context(self):
         """The step context's fields that select the viscous predictor."""
         mode = self.viscous_mode()
-        self._radius.now = self.nstep
-        return dict(implicit_viscous=mode == "implicit",
-                    chebyshev=self._radius if mode == "rkc" else None)
+        return dict(implicit_viscous=mode == "implicit", chebyshev=mode == "rkc")
 
     def _body_speed(self):
         if not hasattr(self, "_bspeed"):
@@ -504,9 +501,6 @@ class Simulation:
         # the body speed of the last step enters the next stable_dt (eq. 28)
         d["body_speed"] = np.float64(self._body_speed())
         d["clearance_acted"] = np.int64(self.clearance_acted)
-        if self._radius.value is not None:   # RKC: its stage count follows this estimate
-            d["rkc_spectral_radius"] = np.float64(self._radius.value)
-            d["rkc_spectral_radius_step"] = np.int64(self._radius.step)
         d.update(self.search.state())
         return d
 
@@ -525,10 +519,6 @@ class Simulation:
         self.dt = float(d["dt"])
         self._bspeed = float(d.get("body_speed", 0.0))
         self.clearance_acted = int(d.get("clearance_acted", 0))
-        self._radius.value = self._radius.step = None
-        if "rkc_spectral_radius" in d:
-            self._radius.value = float(d["rkc_spectral_radius"])
-            self._radius.step = int(d["rkc_spectral_radius_step"])
         self.search.set_state(d)
 
     def options_dict(self):

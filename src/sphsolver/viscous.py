@@ -29,13 +29,12 @@ The second way (SolverOptions(viscous="rkc"), :func:`rkc_update`) stays
 explicit: s Runge-Kutta-Chebyshev stages [VHS1980], [SSV1998], each one
 evaluation of the Laplacian with its walls, are stable for dt up to
 beta(s) / (nu rho(L)), beta(s) ~ 2 s^2, so s grows only as the square root of
-the step over the explicit limit.  No matrix, no solve, no tolerance; it
-resumes bit for bit (the spectral-radius estimate is in the checkpoint).
+the step over the explicit limit; rho(L) is bounded every step by ||L||_inf
+(operators.gradient_laplacian's row bounds).  No matrix, no solve, no tolerance, nothing
+to checkpoint: it resumes bit for bit.
 """
 
 import math
-from dataclasses import replace
-
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -167,16 +166,14 @@ def implicit_update(ctx, s, dt, rtol, theta=1.0, lap=None, preconditioner=None,
 # negative to the precision of eigs in the mixer (largest |lambda| dx^2 =
 # 4.13, Gershgorin bound 5.9: measured at Re 0.01 with 6,200 particles), so a
 # small damping eps suffices.  s = 1 is the explicit predictor itself.
+# The stages cover dt nu times a bound on ||L||_inf (the row bounds of
+# operators.gradient_laplacian), recomputed every step: an estimate of rho(L) by
+# power iteration, refreshed every 500 steps with a safety factor of 1.25,
+# was exceeded by the true rho within 5 steps of the mixer's flow (+19 %
+# measured at Re 0.01, 800 particles) and let a run diverge.
 RKC_DAMPING = 0.05
 # ... and at most this much where the stages have slack (damping_for)
 RKC_MAX_DAMPING = 1.0
-# the stages cover RKC_SAFETY x dt nu rho, rho estimated by power iteration:
-# the estimate approaches rho from below and the particles move until its
-# next refresh
-RKC_SAFETY = 1.25
-POWER_ITERATIONS = 20
-# steps between two estimates (20 power iterations cost about 20 stages)
-RADIUS_EVERY = 500
 
 
 def chebyshev_coefficients(s, damping=None):
@@ -231,106 +228,83 @@ def damping_for(s, z, largest=RKC_MAX_DAMPING):
     return lo
 
 
-def laplacian_operator(ctx, s, a):
-    """(u, v) -> nu-free velocity Laplacian (eq. 8) of fluid (u, v), with the wall
-    and ghost velocities of eq. 36 filled from them: the pair coefficients ``a``
-    of the step applied (operators.laplacian_apply) to one work array."""
+def stage_operator(ctx, s, a):
+    """(cur, prev, mu, nu_, c) -> mu cur + nu_ prev + c F(cur), F(V) = g + nu L V with
+    L of eq. 8 (the step's pair coefficients ``a``) and the wall and ghost
+    velocities of eq. 36 refilled from cur: one stage of :func:`chebyshev_stages`
+    in one pass (operators.rkc_stage).  cur, prev: (u, v) of the fluid."""
     nf = ctx.nf
     nl = ctx.nl
     uf = s.u.copy()
     vf = s.v.copy()
+    gx, gy = float(ctx.g[0]), float(ctx.g[1])
 
-    def lap(u, v):
-        uf[:nf] = u
-        vf[:nf] = v
+    def stage(cur, prev, mu, nu_, c):
+        uf[:nf] = cur[0]
+        vf[:nf] = cur[1]
         bc.boundary_velocity(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
                              ctx.bdepth, ctx.bu, ctx.bv, ctx.bomega, uf, vf)
-        return op.laplacian_apply(nf, nl.start, nl.j, a, uf, vf)
-    return lap
+        return op.rkc_stage(nf, nl.start, nl.j, a, uf, vf, prev[0], prev[1], mu, nu_, c,
+                            gx, gy, ctx.nu)
+    return stage
 
 
-class SpectralRadius:
-    """rho(L) of the velocity Laplacian with its walls, by power iteration.
-
-    Estimated at the first RKC step and again at the first RKC step at least
-    RADIUS_EVERY steps after the last estimate (the Simulation says which step
-    it is, ``now``), from a fixed start vector, so that runs are reproducible;
-    the value and its step are kept in checkpoints.
-    """
-
-    def __init__(self):
-        self.value = None
-        self.step = None     # the step of the last estimate
-        self.now = 0         # the current step, set by the Simulation
-
-    def due(self):
-        return self.value is None or self.step is None or self.now - self.step >= RADIUS_EVERY
-
-    def get(self, ctx, s, a):
-        if self.due():
-            self.value = self.estimate(ctx, s, a)
-            self.step = self.now
-        return self.value
-
-    @staticmethod
-    def estimate(ctx, s, a=None, iterations=POWER_ITERATIONS):
-        """rho(L) for the step's pair coefficients ``a`` (computed if None), walls at rest."""
-        nb = ctx.bu.size
-        still = replace(ctx, bu=np.zeros(nb), bv=np.zeros(nb), bomega=np.zeros(nb))
-        lap = laplacian_operator(still, s, pair_coefficients(ctx) if a is None else a)
-        x = np.random.default_rng(0).standard_normal((2, ctx.nf))
-        radius = 0.0
-        for _ in range(iterations):
-            norm = np.linalg.norm(x)
-            if not norm > 0.0:         # L x = 0: no coupling at all
-                return 0.0
-            x /= norm
-            x = np.stack(lap(x[0], x[1]))
-            radius = float(np.linalg.norm(x))
-        return radius
+def linear_stage(rate):
+    """The stage of :func:`chebyshev_stages` for any rate(Y) (a tuple of arrays)."""
+    def stage(cur, prev, mu, nu_, c):
+        return tuple(mu * x + nu_ * p + c * f for x, p, f in zip(cur, prev, rate(cur)))
+    return stage
 
 
-def chebyshev_stages(y0, f0, rate, dt, nstage, damping=None):
-    """Y_s of the s-stage first-order RKC method for dY/dt = rate(Y) [VHS1980]:
+def norm_weights(ctx):
+    """Per particle, the absolute row sum of its velocity in terms of the fluid's:
+    1 for fluid, g_b sum_f W_bf for a wall or ghost particle b (its no-slip value
+    of eq. 36, u_b = c_b - g_b sum_f W_bf u_f; boundaries.velocity_coupling).
+    The weights of operators.gradient_laplacian's bound on ||L_eff||_inf."""
+    nl, nf = ctx.nl, ctx.nf
+    w = np.ones(nf + ctx.bnx.size)
+    if ctx.bnx.size:
+        g = bc.velocity_coupling(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
+                                 ctx.bdepth)
+        rows = nl.start[nf:]
+        owner = np.repeat(np.arange(g.size), np.diff(rows))
+        w[nf:] = g * np.bincount(owner, weights=nl.w[rows[0]:rows[-1]], minlength=g.size)
+    return w
 
-    Y_0 = y0,  Y_1 = Y_0 + (w1 / w0) dt f0  (f0 = rate(y0)),
-    Y_j = mu_j Y_{j-1} + nu_j Y_{j-2} + mu~_j dt rate(Y_{j-1}),  j = 2..s,
+
+def chebyshev_stages(y0, f0, stage, dt, nstage, damping=None):
+    """Y_s of the s-stage first-order RKC method for dY/dt = F(Y) [VHS1980]:
+
+    Y_0 = y0,  Y_1 = Y_0 + (w1 / w0) dt f0  (f0 = F(y0)),
+    Y_j = mu_j Y_{j-1} + nu_j Y_{j-2} + mu~_j dt F(Y_{j-1}),  j = 2..s,
     mu_j = 2 w0 T_{j-1} / T_j,  nu_j = -T_{j-2} / T_j,  mu~_j = 2 w1 T_{j-1} / T_j
-    (T_j = T_j(w0); mu_j + nu_j = 1).  For rate(Y) = lambda Y this is
-    R_s(dt lambda) y0 with R_s(z) = T_s(w0 + w1 z) / T_s(w0).  y0, f0 and what
-    rate returns are tuples of arrays (the velocity components).
+    (T_j = T_j(w0); mu_j + nu_j = 1).  For F(Y) = lambda Y this is
+    R_s(dt lambda) y0 with R_s(z) = T_s(w0 + w1 z) / T_s(w0).  y0 and f0 are
+    tuples of arrays (the velocity components); stage(Y_{j-1}, Y_{j-2}, mu_j,
+    nu_j, mu~_j dt) returns Y_j (:func:`stage_operator`, :func:`linear_stage`).
     """
     w0, w1, T = chebyshev_coefficients(nstage, damping)
     prev = y0
     cur = tuple(y + (w1 / w0) * dt * f for y, f in zip(y0, f0))
     for j in range(2, nstage + 1):
         mu, nu_, mt = 2.0 * w0 * T[j - 1] / T[j], -T[j - 2] / T[j], 2.0 * w1 * T[j - 1] / T[j]
-        f = rate(cur)
-        prev, cur = cur, tuple(mu * c + nu_ * p + (mt * dt) * fk for c, p, fk in zip(cur, prev, f))
+        prev, cur = cur, stage(cur, prev, mu, nu_, mt * dt)
     return cur
 
 
-def rkc_update(ctx, s, dt, lap, radius, a=None):
+def rkc_update(ctx, s, dt, lap, a, bound):
     """V* by :func:`chebyshev_stages` for dV/dt = F(V) = g + nu L V (eqs. 20-21 with
-    the Laplacian of eq. 8, walls of eq. 36 at t^n), with the fewest stages that
-    cover RKC_SAFETY x dt nu rho(L).  lap: (L u^n, L v^n) from the scheme's
-    operator pass (F(V^n) costs nothing); radius: the Simulation's
-    :class:`SpectralRadius` (re-estimated when due); a: the step's pair
-    coefficients of L, as the scheme's operator pass stored them (computed if
-    None); the later stages apply them.  Returns (us, vs, stages).
+    the Laplacian of eq. 8, walls of eq. 36 at t^n), with the fewest stages whose
+    interval covers dt nu ``bound`` (>= ||L_eff||_inf >= rho(L_eff)).  lap, a,
+    bound: (L u^n, L v^n), the pair coefficients of L and the bound, all from the
+    scheme's operator pass (operators.gradient_laplacian), so F(V^n) costs
+    nothing and the later stages apply the coefficients.  Returns (us, vs, stages).
     """
     nf = ctx.nf
-    a = pair_coefficients(ctx) if a is None else a
-    z = RKC_SAFETY * dt * ctx.nu * radius.get(ctx, s, a)
+    z = dt * ctx.nu * bound
     nstage = stages_for(z)
     g = ctx.g
-    laplacian = laplacian_operator(ctx, s, a)
-
-    def rate(vel):
-        lu, lv = laplacian(vel[0], vel[1])
-        return g[0] + ctx.nu * lu, g[1] + ctx.nu * lv
-
     f0 = (g[0] + ctx.nu * lap[0], g[1] + ctx.nu * lap[1])
-    us, vs = chebyshev_stages((s.u[:nf], s.v[:nf]), f0, rate, dt, nstage,
+    us, vs = chebyshev_stages((s.u[:nf], s.v[:nf]), f0, stage_operator(ctx, s, a), dt, nstage,
                               damping_for(nstage, z))
     return us, vs, nstage
