@@ -4,7 +4,7 @@
 # viscous limit would bind) and the physics-based sound speed, at the paper's
 # Sc = 1000.  The Re 3.94 cases are Table 1's.  Cost on this machine, one
 # core per case: about 12 min (Re 3.94), 18 min (Re 1), 1 h (Re 0.1) and
-# 3.3 h (Re 0.01) per case; the runs checkpoint every 5 min and resume.
+# 3.4 h (Re 0.01) per case; the runs checkpoint every 5 min and resume.
 #   snakemake --cores 2 low_re --configfile config/low_re_6200.yaml
 sweep:
   - {geometry: [circular, twin], rotation: [co], re: [3.94, 1.0, 0.1, 0.01], particles: [6200],
