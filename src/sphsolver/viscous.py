@@ -30,11 +30,12 @@ explicit: s Runge-Kutta-Chebyshev stages [VHS1980], [SSV1998], each one
 evaluation of the Laplacian with its walls, are stable for dt up to
 beta(s) / (nu rho(L)), beta(s) ~ 2 s^2, so s grows only as the square root of
 the step over the explicit limit; rho(L) is bounded every step by ||L||_inf
-(operators.gradient_laplacian's row bounds).  No matrix, no solve, no tolerance, nothing
-to checkpoint: it resumes bit for bit.
+(operators.gradient_laplacian's row bounds).  No matrix, no solve, no
+tolerance, nothing to checkpoint: it resumes bit for bit.
 """
 
 import math
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
