@@ -1,11 +1,12 @@
 """The Runge-Kutta-Chebyshev viscous step (sphsolver.viscous, SolverOptions(viscous="rkc")).
 
-Its polynomial (exact properties), the stage recurrence against it, the
-bound on the spectral radius against eigs of the assembled Laplacian, the
-analytical start-up flows at 10 and 100 times the explicit step, and a resume
-that continues bit for bit.  Spin-up and Taylor-Couette at low Re with the
-acoustic step run for both steps in tests/test_implicit_viscous.py.  The start-up errors are in the README ("The micromixer regime")
-beside the implicit step's.
+Its polynomial (exact properties), the stage recurrence against it, one
+stage against the fused pass's Laplacian, the bound on the spectral radius
+against the assembled Laplacian (its norm and eigs), the analytical start-up
+flows at 10 and 100 times the explicit step, and a resume that continues bit
+for bit.  Spin-up and Taylor-Couette at low Re with the acoustic step run for
+both steps in tests/test_implicit_viscous.py.  The start-up errors are in the
+README ("Runge-Kutta-Chebyshev stages") beside the implicit step's.
 """
 
 import numpy as np
