@@ -5,11 +5,12 @@
 #     same nu and alpha), so the Peclet number Pe = Re Sc falls with Re;
 #   - fixed Pe = 3940 (Sc = 3940 / Re: the Re 3.94 case's Pe), which keeps
 #     the diffusion per revolution and isolates the flow's own Re dependence.
-# Re 0.01 runs the circular chamber only, for its cost (about 25 min per case).
+# Re 0.01 runs the circular chamber only, for its cost (about 10 min per case).
 # 800 particles and 5 revolutions, for the cost: at Re 0.01 a revolution
-# takes about 57,000 steps (the acoustic limit, c0 ~ 500 tip speeds), so the
-# issue's 6,200 particles x 15 revolutions would take about a day per case
-# on this machine (README, "The micromixer regime").
+# takes about 57,000 steps (the acoustic limit, c0 ~ 500 tip speeds); the
+# paper's 6,200 particles x 15 revolutions take about 3.4 h per case at
+# Re 0.01 on this machine (config/low_re_6200.yaml; README, "The mixer at
+# Re 0.01-1").
 #   snakemake --cores 2 low_re --configfile config/low_re.yaml
 sweep:
   - {geometry: [circular, twin], rotation: [co], re: [3.94, 1.0, 0.1], particles: [800],

@@ -78,11 +78,14 @@ def test_stage_count_refuses_a_non_finite_step():
 
 
 def test_stage_is_the_fused_pass_laplacian():
-    """A stage (pair coefficients stored by the fused pass, applied with the walls
-    refilled) equals the stage recurrence on the fused pass's Laplacian (eq. 8) to
-    round-off in the mixer with its moving ghosts; the stored coefficients are
-    laplacian_coefficients' bit for bit, and storing them leaves the pass's own
-    results unchanged."""
+    """A stage (pair coefficients stored by the fused pass, the walls and moving ghosts
+    refilled from the stage's own velocity) equals the stage recurrence on the fused
+    pass's Laplacian (eq. 8) of that velocity with its walls, to round-off, under a
+    body force; the stored coefficients are laplacian_coefficients' bit for bit, and
+    storing them leaves the pass's own results unchanged."""
+    from dataclasses import replace
+
+    from sphsolver import boundaries as bcs
     from sphsolver import operators as op
     from sphsolver import schemes
     from sphsolver.scenes.mixer import build_mixer
@@ -90,27 +93,37 @@ def test_stage_is_the_fused_pass_laplacian():
                      SolverOptions(beta_t=0.4))
     for _ in range(30):
         sim.step()
-    ctx, s, nf = sim._context(), sim.s, sim.nf
+    ctx, s, nf = replace(sim._context(), g=np.array([0.3, -0.2])), sim.s, sim.nf
     schemes._boundary_velocity(ctx, s.u, s.v)
     nl = ctx.nl
+    none = np.empty((0, s.u.size))
     args = (nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V, ctx.B, ctx.Bh, ctx.E,
-            np.stack((s.u, s.v, s.p)), s.m, s.rho, np.empty((0, s.u.size)))
+            np.stack((s.u, s.v, s.p)), s.m, s.rho, none)
     grad, lap, _ = op.gradient_laplacian(*args)
     a, rows = np.full(nl.start[nf], np.nan), np.full(nf, np.nan)
     grad_a, lap_a, _ = op.gradient_laplacian(*args, a, viscous.norm_weights(ctx), rows)
     assert np.array_equal(grad, grad_a) and np.array_equal(lap, lap_a)
     assert np.array_equal(a, viscous.pair_coefficients(ctx))
     assert np.all(np.isfinite(rows))
-    # a stage mu Y1 + nu Y0 + c (g + nu L Y1), walls refilled from Y1 = V^n
-    mu, nu_, c = 1.3, -0.3, 0.7 * sim.dt
+    # a stage mu Y1 + nu Y0 + c (g + nu L Y1) at a velocity Y1 that is not V^n
+    cur = (0.7 * s.u[:nf] + 0.1 * np.max(np.abs(s.u)) * s.y[:nf] / np.max(np.abs(s.y)),
+           -0.5 * s.v[:nf])
     prev = (0.5 * s.u[:nf], -0.25 * s.v[:nf])
-    got = viscous.stage_operator(ctx, s, a)((s.u[:nf].copy(), s.v[:nf].copy()), prev, mu, nu_, c)
+    mu, nu_, c = 1.3, -0.3, 0.7 * sim.dt
+    got = viscous.stage_operator(ctx, s, a)(cur, prev, mu, nu_, c)
+    uf, vf = s.u.copy(), s.v.copy()
+    uf[:nf], vf[:nf] = cur
+    bcs.boundary_velocity(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth,
+                          ctx.bu, ctx.bv, ctx.bomega, uf, vf)
+    assert np.max(np.abs(uf[nf:] - s.u[nf:])) > 0.01 * np.max(np.abs(s.u[nf:]))  # walls moved
+    _, lap_cur, _ = op.gradient_laplacian(*args[:12], np.stack((uf, vf)), s.m, s.rho, none)
     for q in range(2):
-        vel = (s.u, s.v)[q][:nf]
-        ref = mu * vel + nu_ * prev[q] + c * (ctx.g[q] + ctx.nu * lap[q])
+        ref = mu * cur[q] + nu_ * prev[q] + c * (ctx.g[q] + ctx.nu * lap_cur[q])
         assert np.max(np.abs(got[q] - ref)) <= 1e-12 * np.max(np.abs(ref))
     with pytest.raises(ValueError, match="coefficients, weights and row_bounds must hold"):
         op.gradient_laplacian(*args, np.empty(3), viscous.norm_weights(ctx), rows)
+    with pytest.raises(ValueError, match="all three or none"):
+        op.gradient_laplacian(*args, a)
 
 
 def _largest_eigenvalue(ctx, nf):
@@ -142,11 +155,15 @@ def test_norm_bound_covers_the_largest_eigenvalue(scene):
         ctx = replace(sim._context(), chebyshev=True)
         s = sim.s
         schemes._boundary_velocity(ctx, s.u, s.v)
-        _, _, _, (_, bound) = schemes._grad_lap(ctx, s, np.stack((s.u, s.v)), ())
+        _, laps, _, (a, bound) = schemes._grad_lap(ctx, s, np.stack((s.u, s.v)), ())
         lap, top = _largest_eigenvalue(ctx, sim.nf)
         exact = float(np.max(np.abs(lap).sum(axis=1)))
         assert exact * (1 - 1e-12) <= bound <= 1.2 * exact
         assert top <= bound <= 1.6 * top
+        # and the step takes the fewest stages that cover dt nu bound
+        _, _, stages = viscous.rkc_update(ctx, s, sim.dt, laps, a, bound)
+        assert stages == viscous.stages_for(sim.dt * ctx.nu * bound)
+        assert stages == (1 if scene == "channel" else 2)
 
 
 # Measured errors at t = 0.02, 0.05, 0.1, 0.2, 1 s (% of the peak velocity):

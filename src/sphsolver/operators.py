@@ -281,10 +281,14 @@ def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho
     grad = np.zeros((f.shape[0], nf, 2))
     lap = np.zeros((f.shape[0], nf))
     lapc = np.zeros((fc.shape[0], nf))
-    if coefficients is None:
+    store = (coefficients, weights, row_bounds)
+    if all(x is None for x in store):
         a, wt, rows = np.empty(0), np.empty(0), np.empty(0)
+    elif any(x is None for x in store):
+        raise ValueError("gradient_laplacian: coefficients, weights and row_bounds go "
+                         "together (all three or none)")
     else:
-        a, wt, rows = coefficients, weights, row_bounds
+        a, wt, rows = store
         if (a.size, wt.size, rows.size) != (start[nf], f.shape[1], nf):
             raise ValueError(f"gradient_laplacian: coefficients, weights and row_bounds must "
                              f"hold {start[nf]}, {f.shape[1]} and {nf} values, got {a.size}, "
@@ -302,7 +306,7 @@ def _gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rh
     # branches cost nothing)
     nfield = f.shape[0]
     nc = fc.shape[0]
-    store = a.size > 0
+    store = rows.size > 0      # asked for (a may still be empty: no pairs)
     for i in nb.prange(nf):
         h11 = Bh[i, 0]; h12 = Bh[i, 1]; h22 = Bh[i, 2]
         q1 = E[i, 0] * B[i, 0] + E[i, 1] * B[i, 2]     # B_i^T E_i, for the coefficients
@@ -547,8 +551,9 @@ def rkc_stage(nf, start, nbr, a, u, v, pu, pv, mu, nu_, c, gx, gy, nu):
 
     with Y_{j-1} = (u, v) (all particles: walls and ghosts filled) and
     Y_{j-2} = (pu, pv) (fluid).  Returns the fluid's two arrays of nf.  One load
-    and two multiply-adds per pair, the combination in the same pass (the same
-    operations in the same order as the numpy expression).
+    and two multiply-adds per pair, and the combination in the same pass (in the
+    order of the numpy expression mu Y1 + nu_ Y0 + c F; the Laplacian's sum
+    equals :func:`gradient_laplacian`'s to round-off).
     """
     ou = np.empty(nf)
     ov = np.empty(nf)

@@ -200,9 +200,10 @@ def stability_interval(s, damping=None):
 
 
 def stages_for(z, damping=None):
-    """The fewest stages whose stability interval covers z = dt nu rho(L) (>= 0)."""
+    """The fewest stages whose stability interval covers z >= 0 (dt nu times a bound
+    on rho(L): :func:`rkc_update`)."""
     if not (math.isfinite(z) and z >= 0.0):
-        raise ValueError(f"RKC: dt nu rho(L) must be finite and >= 0, got {z}")
+        raise ValueError(f"RKC: dt nu ||L|| must be finite and >= 0, got {z}")
     eps = RKC_DAMPING if damping is None else damping
     # beta(s) ~ (2 - 4 eps / 3) s^2 from below: start just under that root
     s = max(1, int(math.sqrt(z / (2.0 - 4.0 * eps / 3.0))) - 1)
