@@ -6,7 +6,10 @@ for each particle count, the time per step of the explicit, the implicit and
 the Runge-Kutta-Chebyshev viscous predictor (median of --repeats blocks of
 --steps steps, each run at its own stable step), the implicit step's parts
 (matrix assembly, GMRES with its ILU) and GMRES iterations per solve, the RKC
-stages per step, the steps and seconds per revolution, and the cost per
+stages per step and the time in viscous.rkc_update (the stages after the
+first; storing the Laplacian's coefficients and row bounds in the operator
+pass counts in the step's total only), the steps and seconds per revolution,
+and the cost per
 revolution against the explicit step at --reference-re (default 3.94, the
 paper's lowest; the goal of issue 16 is at most 25 times).
 
