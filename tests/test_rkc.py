@@ -133,18 +133,22 @@ def _largest_eigenvalue(ctx, nf):
                                               tol=1e-8, maxiter=20000))))
 
 
-@pytest.mark.parametrize("scene", ["channel", "mixer"])
+@pytest.mark.parametrize("scene", ["channel", "mixer", "periodic"])
 def test_norm_bound_covers_the_largest_eigenvalue(scene):
     """The stage count's bound (the fused pass's row bounds) is >= the exact
     ||L_eff||_inf of the assembled Laplacian with its walls (the triangle inequality
     it rests on), and so >= rho(L_eff) from eigs, at several steps; and not
     wasteful: measured 1.41-1.50 rho in these scenes (the channel's largest
-    |lambda| dx^2 = 4.12)."""
+    |lambda| dx^2 = 4.12); without walls (periodic Taylor-Green) it is the exact
+    norm, 1.41 rho."""
     from dataclasses import replace
 
     from sphsolver import schemes
     if scene == "channel":
         sim = Simulation(channel(20, L=L, nu=NU, force=0.0, u_wall=U0), SolverOptions(shifting=0.0))
+    elif scene == "periodic":      # no walls: the bound is the exact norm
+        from sphsolver.scenes.taylor_green import taylor_green
+        sim = Simulation(taylor_green(16), SolverOptions())
     else:
         from sphsolver.scenes.mixer import build_mixer
         sim = Simulation(build_mixer("circular", "co", 0.01, particles=800, spin_up_rev=0.25),
@@ -158,12 +162,12 @@ def test_norm_bound_covers_the_largest_eigenvalue(scene):
         _, laps, _, (a, bound) = schemes._grad_lap(ctx, s, np.stack((s.u, s.v)), ())
         lap, top = _largest_eigenvalue(ctx, sim.nf)
         exact = float(np.max(np.abs(lap).sum(axis=1)))
-        assert exact * (1 - 1e-12) <= bound <= 1.2 * exact
+        assert exact * (1 - 1e-12) <= bound <= (1 + 1e-12 if scene == "periodic" else 1.2) * exact
         assert top <= bound <= 1.6 * top
         # and the step takes the fewest stages that cover dt nu bound
         _, _, stages = viscous.rkc_update(ctx, s, sim.dt, laps, a, bound)
         assert stages == viscous.stages_for(sim.dt * ctx.nu * bound)
-        assert stages == (1 if scene == "channel" else 2)
+        assert stages == (2 if scene == "mixer" else 1)
 
 
 # Measured errors at t = 0.02, 0.05, 0.1, 0.2, 1 s (% of the peak velocity):
