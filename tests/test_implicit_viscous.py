@@ -55,8 +55,8 @@ def test_assembled_laplacian_is_the_explicit_one(scene):
     A, wall = viscous.system_matrix(ctx, 1.0)        # A = I - L_eff
     cu, cv = viscous.wall_velocity_offsets(ctx, s.u.size)
     nl = ctx.nl
-    g = bcs.velocity_coupling(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
-                              ctx.bdepth)
+    g, _ = bcs.velocity_coupling(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
+                                 ctx.bdepth)
     for k, (vel, c) in enumerate(((s.u, cu), (s.v, cv))):
         # u_b = c_b - g_b sum_f W_bf u_f
         gu = np.array([-g[b] * np.sum(nl.w[nl.start[nf + b]:nl.start[nf + b + 1]]

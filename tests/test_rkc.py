@@ -17,7 +17,7 @@ import scipy.sparse.linalg as spla
 from sphsolver import viscous
 from sphsolver.scenes.channel import channel
 from sphsolver.simulation import Simulation, SolverOptions
-from test_implicit_viscous import F, L, NU, U0, _channel_errors
+from test_implicit_viscous import F, L, NU, U0, _channel_errors, _context_after
 
 
 def _R(s, z, damping=None):
@@ -87,14 +87,10 @@ def test_stage_is_the_fused_pass_laplacian():
 
     from sphsolver import boundaries as bcs
     from sphsolver import operators as op
-    from sphsolver import schemes
     from sphsolver.scenes.mixer import build_mixer
     sim = Simulation(build_mixer("circular", "counter", 3.94, particles=800, spin_up_rev=0.25),
                      SolverOptions(beta_t=0.4))
-    for _ in range(30):
-        sim.step()
-    ctx, s, nf = replace(sim._context(), g=np.array([0.3, -0.2])), sim.s, sim.nf
-    schemes._boundary_velocity(ctx, s.u, s.v)
+    ctx, s, nf = replace(_context_after(sim, 30), g=np.array([0.3, -0.2])), sim.s, sim.nf
     nl = ctx.nl
     none = np.empty((0, s.u.size))
     args = (nf, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx, nl.gy, ctx.V, ctx.B, ctx.Bh, ctx.E,

@@ -77,14 +77,17 @@ def boundary_velocity(nf, start, nbr, rx, ry, w, bnx, bny, bdepth, ub, vb, omb, 
 
 @nb.njit(cache=True, parallel=True)
 def velocity_coupling(nf, start, nbr, rx, ry, w, bnx, bny, bdepth):
-    """g_b = ratio_b / sum_f W_bf of :func:`boundary_velocity`, per boundary particle.
+    """g_b = ratio_b / sum_f W_bf of :func:`boundary_velocity`, and sum_f W_bf, per
+    boundary particle: returns (g, wsum).
 
     boundary_velocity is affine in the fluid velocities: u_b = c_b - g_b sum_f W_bf u_f,
     with c_b its value for fluid at rest; the implicit viscous step
-    (sphsolver.viscous) uses g_b to put the no-slip walls into its matrix.
+    (sphsolver.viscous) uses g_b to put the no-slip walls into its matrix, the
+    RKC step g_b wsum_b (the absolute row sum of u_b's coupling) to bound its norm.
     """
     nb_ = bnx.size
     g = np.zeros(nb_)
+    wsum = np.zeros(nb_)
     for b in nb.prange(nb_):
         i = nf + b
         s = 0.0
@@ -93,6 +96,7 @@ def velocity_coupling(nf, start, nbr, rx, ry, w, bnx, bny, bdepth):
             wk = w[k]
             s += wk
             sh += (-(rx[k] * bnx[b] + ry[k] * bny[b]) - bdepth[b]) * wk
+        wsum[b] = s
         if s <= 0.0:
             continue
         ybar = sh / s
@@ -104,7 +108,7 @@ def velocity_coupling(nf, start, nbr, rx, ry, w, bnx, bny, bdepth):
         else:
             ratio = EXTRAPOLATION_CAP
         g[b] = ratio / s
-    return g
+    return g, wsum
 
 
 @nb.njit(cache=True, parallel=True)

@@ -91,8 +91,8 @@ def system_matrix(ctx, scale):
     start = nl.start
     m = int(start[nf])
     a = pair_coefficients(ctx)
-    g = (bc.velocity_coupling(nf, start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny, ctx.bdepth)
-         if ctx.bnx.size else np.zeros(0))
+    g = (bc.velocity_coupling(nf, start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
+                              ctx.bdepth)[0] if ctx.bnx.size else np.zeros(0))
     indptr, indices, data = op.implicit_viscous_matrix(nf, start, nl.j, a, g, nl.w, scale)
     A = sp.csr_matrix((data, indices, indptr), shape=(nf, nf))
     cols = nl.j[:m]
@@ -266,11 +266,9 @@ def norm_weights(ctx):
     nl, nf = ctx.nl, ctx.nf
     w = np.ones(nf + ctx.bnx.size)
     if ctx.bnx.size:
-        g = bc.velocity_coupling(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx, ctx.bny,
-                                 ctx.bdepth)
-        rows = nl.start[nf:]
-        owner = np.repeat(np.arange(g.size), np.diff(rows))
-        w[nf:] = g * np.bincount(owner, weights=nl.w[rows[0]:rows[-1]], minlength=g.size)
+        g, wsum = bc.velocity_coupling(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bnx,
+                                       ctx.bny, ctx.bdepth)
+        w[nf:] = g * wsum
     return w
 
 
