@@ -122,6 +122,26 @@ def test_mean_and_noise(coarse):
     assert m["mean_cd_viscous"] == pytest.approx(m["mean_cd_viscous_reference"], rel=0.3)
 
 
+def test_metrics_without_the_bulk_stress():
+    """The *_no_bulk metrics are those of C_D - cd_bulk, and only where there is a bulk share."""
+    import xarray as xr
+    ref = s6.read_reference(re=100.0)
+    t = np.arange(0.0, 8.0 + 1e-9, 0.01)
+    cd_ref = np.interp(t, ref["t"], ref["cd"])
+    bulk = 0.05 * np.sin(2.0 * np.pi * 7.0 * t)          # a 7 Hz share, as the bulk stress adds
+    cd = cd_ref + 0.1 + bulk
+    ds = xr.Dataset({k: ("time", v) for k, v in dict(cd=cd, cd_pressure=cd, cd_viscous=0 * t,
+                                                       cd_bulk=bulk).items()},
+                    coords={"time": t})
+    m = s6.metrics(ds, ref)
+    assert m["mad_no_bulk_percent"] == s6.mad_percent(t, cd - bulk, ref)
+    assert m["noise_no_bulk"] == s6.noise(t, cd - bulk)
+    assert m["noise_no_bulk"] < m["noise"]
+    w = (t >= 1.5) & (t <= 8.0)
+    assert m["mean_cd_no_bulk"] == pytest.approx(np.mean(cd_ref[w]) + 0.1, rel=1e-12)
+    assert "noise_no_bulk" not in s6.metrics(ds.assign(cd_bulk=0.0 * ds["cd_bulk"]), ref)
+
+
 def test_motion_file_matches_gaussian_fit():
     from sphsolver.scenes.moving_square import moving_square
     fit = moving_square(particles=1000).bodies[1].motion

@@ -105,6 +105,8 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
            ("mad_raw_percent", "MAD vs raw ref [%]", "{:.1f}"),
            ("mad_lowpass_percent", "MAD of 0.5 s avg [%]", "{:.1f}"), ("noise", "noise", "{:.3f}"),
            ("mean_cd", "mean C_D", "{:.3f}"), ("mean_cd_reference", "ref mean", "{:.3f}"),
+           ("mad_no_bulk_percent", "MAD without bulk stress [%]", "{:.1f}"),
+           ("noise_no_bulk", "noise without bulk stress", "{:.3f}"),
            ("mean_cd_viscous", "mean C_D,v", "{:.3f}"),
            ("mean_cd_viscous_reference", "ref C_D,v", "{:.3f}"),
            ("wall_time_s", "wall time [s]", "{:.0f}"), ("steps", "steps", "{:d}"),
@@ -116,7 +118,8 @@ def write_tables(rows, refs, s6, out_dir):
     keys = ["file", "re", "scheme", "particles", "dx", "c0", "shifting", "shifting_form",
             "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "mean_cd", "mean_cd_reference",
-            "mean_cd_viscous", "mean_cd_viscous_reference", "wall_time_s", "steps", "t_final",
+            "mean_cd_viscous", "mean_cd_viscous_reference", "mad_no_bulk_percent",
+            "noise_no_bulk", "mean_cd_no_bulk", "wall_time_s", "steps", "t_final",
             "status"]
     with open(out_dir / "spheric6_table.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")

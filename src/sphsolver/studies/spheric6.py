@@ -144,7 +144,9 @@ def mad_percent(t, cd, ref, window=WINDOW, smooth_reference=True, key="cd"):
 
 
 def metrics(ds, ref, window=WINDOW):
-    """MAD (smoothed and raw reference), noise, parts' MAD, of one run's Dataset."""
+    """MAD (smoothed and raw reference), noise, parts' MAD, of one run's Dataset; for a
+    run with a bulk viscosity also the MAD, noise and mean of C_D without its
+    bulk stress (``*_no_bulk``: C_D - cd_bulk)."""
     t = ds["time"].values
     out = dict(mad_percent=mad_percent(t, ds["cd"].values, ref, window),
                mad_raw_percent=mad_percent(t, ds["cd"].values, ref, window,
@@ -161,6 +163,14 @@ def metrics(ds, ref, window=WINDOW):
     sim_v = np.interp(ref["t"][wv], t, ds["cd_viscous"].values)
     out["mean_cd_viscous"] = float(np.mean(sim_v))
     out["mean_cd_viscous_reference"] = float(np.mean(ref["cd_viscous"][wv]))
+    if "cd_bulk" in ds and np.any(ds["cd_bulk"].values != 0.0):
+        # the same run's drag without the bulk stress zeta (div V) I, an acoustic
+        # damper that vanishes with div V in the incompressible limit: the force
+        # on the thermodynamic pressure p (forces.body_force adds -zeta div V)
+        cd = ds["cd"].values - ds["cd_bulk"].values
+        w = (t >= window[0]) & (t <= window[1])
+        out.update(mad_no_bulk_percent=mad_percent(t, cd, ref, window),
+                   noise_no_bulk=noise(t, cd, window), mean_cd_no_bulk=float(np.mean(cd[w])))
     return out
 
 
