@@ -135,6 +135,28 @@ properties:
       factorial_max_particles: 20000
       t_end: 8.0
 
+  spheric6_validation:
+    description: >
+      Settings of the SPHERIC test 6 validation runs (`snakemake validation`:
+      both schemes at Re 50, 100 and 150 into results/validation/): fluid
+      particles, sound speed c0, the no-penetration wall clearance / dx, the
+      bulk viscosity zeta / rho0 (0: off) and the end time.
+    type: object
+    additionalProperties: false
+    properties:
+      particles: {type: integer, minimum: 500}
+      c0: {type: number, exclusiveMinimum: 1}
+      wall_clearance: {type: number, minimum: 0, exclusiveMaximum: 0.5}
+      bulk_viscosity: {type: number, minimum: 0}
+      t_end: {type: number, exclusiveMinimum: 0}
+    required: [particles, c0, wall_clearance, bulk_viscosity, t_end]
+    default:
+      particles: 40000
+      c0: 40.0
+      wall_clearance: 0.25
+      bulk_viscosity: 0.0
+      t_end: 8.0
+
   stability_steps:
     description: Step budget of each run of the stability matrix.
     type: integer

@@ -147,10 +147,11 @@ rule spheric6_front:
 
 
 # SPHERIC benchmark test 6 (moving square), paper section 6: both schemes at the
-# benchmark's three Reynolds numbers, at 40,000 particles and c0 = 40 (where
-# refinement converges: results/spheric6_c0/README.md; the paper's 20,000
-# particles at c0 = 20 are kept as spheric6_Re*_{scheme}_n20000.nc), with
-# the wall clearance of 0.25 dx.  About 30 min per run on one core.
+# benchmark's three Reynolds numbers, with the settings of config key
+# spheric6_validation (40,000 particles and c0 = 40, where refinement
+# converges: results/spheric6_c0/README.md; the paper's 20,000 particles at
+# c0 = 20 are kept as spheric6_Re*_{scheme}_n20000.nc; the wall clearance of
+# 0.25 dx).  About 30 min per run on one core; the runs checkpoint and resume.
 
 
 rule spheric6_case:
@@ -165,11 +166,18 @@ rule spheric6_case:
         scheme="|".join(SCHEMES),
     conda:
         "../envs/sphsolver.yaml"
+    params:
+        v=config["spheric6_validation"],
+        checkpoint_minutes=config["checkpoint_minutes"],
+        resume=resume_flag,
     threads: 1
     shell:
         "python workflow/scripts/spheric6.py --re {wildcards.sre} --scheme {wildcards.scheme}"
-        " --particles 40000 --c0 40 --wall-clearance 0.25 --t-end 8 --threads {threads}"
-        " --output {output} > {log} 2>&1"
+        " --particles {params.v[particles]} --c0 {params.v[c0]}"
+        " --wall-clearance {params.v[wall_clearance]}"
+        " --option bulk_viscosity={params.v[bulk_viscosity]} --t-end {params.v[t_end]}"
+        " --checkpoint-minutes {params.checkpoint_minutes} {params.resume}"
+        " --threads {threads} --output {output} > {log} 2>&1"
         # a run the watchdog stops (the standard scheme at Re 100 and 150) is a
         # result: its file records the diagnosis in the 'status' attribute
         " || grep -q 'status diverged' {log}"
