@@ -41,7 +41,12 @@ and well below the 100 % of a vanishing or sign-flipped force.  The test also ch
   the square were 1.08 dx larger, still at c0 = 80; README, "the start pulse,
   against potential flow");
 * the mean over [1.5, 4] within (0.9, 1.3) x the reference mean (1.11);
-* noise (RMS of C_D minus its 0.1 s moving average) below 0.8 (0.50);
+* the fast noise (RMS of C_D minus its 0.1 s moving average) below 0.8 (0.50;
+  0.34 with the fickian form), and the noise of issue 14's definition (a
+  0.5 s moving average, which keeps the 2-10 Hz band in) below 1.2 (0.74;
+  0.66 and 0.73 with the perturbations above; measured on an AMD EPYC host,
+  where the same run gives MAD 33.2 %: the flow is chaotic, so another CPU's
+  last bits move the figures by a few per cent);
 * the viscous part within 30 % of the reference (0.42 vs 0.46).
 """
 
@@ -118,7 +123,8 @@ def test_mean_and_noise(coarse):
     ds, ref = coarse
     m = s6.metrics(ds, ref, (1.5, 4.0))
     assert 0.9 < m["mean_cd"] / m["mean_cd_reference"] < 1.3
-    assert m["noise"] < 0.8
+    assert m["noise_fast"] < 0.8
+    assert m["noise"] < 1.2
     assert m["mean_cd_viscous"] == pytest.approx(m["mean_cd_viscous_reference"], rel=0.3)
 
 

@@ -180,11 +180,12 @@ def _run(argv):
     if ref_file.is_file() and ds["time"].values[-1] >= s6.WINDOW[1] - s6.COVER_TOL:
         m = s6.metrics(ds, s6.read_reference(args.reference_dir, args.re))
         print("vs reference over t in [1.5, 8]: MAD {mad_percent:.2f} % (raw reference "
-              "{mad_raw_percent:.2f} %), noise {noise:.3f}, mean C_D {mean_cd:.3f} "
+              "{mad_raw_percent:.2f} %), noise {noise:.3f} (fast {noise_fast:.3f}), mean C_D {mean_cd:.3f} "
               "(reference {mean_cd_reference:.3f})".format(**m), flush=True)
         if "noise_no_bulk" in m:
             print("without the bulk stress in the force: MAD {mad_no_bulk_percent:.2f} %, "
-                  "noise {noise_no_bulk:.3f}, mean C_D {mean_cd_no_bulk:.3f}".format(**m),
+                  "noise {noise_no_bulk:.3f} (fast {noise_fast_no_bulk:.3f}), "
+                  "mean C_D {mean_cd_no_bulk:.3f}".format(**m),
                   flush=True)
     elif not ref_file.is_file():
         print(f"(no reference file {ref_file}: comparison skipped)", flush=True)

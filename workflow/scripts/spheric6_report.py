@@ -13,7 +13,7 @@ Writes into --output-dir:
                           recoupled and standard at Re = 150;
 * spheric6_table.md/.csv  per run: MAD of total C_D from the reference over t in [1.5, 8]
                           divided by the reference mean there (%), noise = RMS of
-                          C_D - its 0.1 s moving average, mean C_D and its viscous part,
+                          C_D - its 0.5 s moving average (fast noise: 0.1 s), mean C_D and its viscous part,
                           wall time (definitions: sphsolver.studies.spheric6).
 The reference folder (the benchmark's Force_Re*.dat) is required.
 """
@@ -58,8 +58,9 @@ def load_runs(paths):
 
 def run_label(ds):
     a = ds.attrs
+    zeta = float(a.get("option_bulk_viscosity", 0.0))
     return (f"{a['scheme']}, {int(a['n_fluid'])} particles, c0 = {a['c0']:g}, "
-            f"{shifting_form_of(ds.attrs)} shifting")
+            f"{shifting_form_of(ds.attrs)} shifting" + (f", zeta/rho0 = {zeta:g}" if zeta else ""))
 
 
 def _short_status(status):
@@ -80,6 +81,7 @@ def table_rows(runs, refs, s6):
                    shifting=float(a.get("shifting", float("nan"))),
                    shifting_form=shifting_form_of(ds.attrs),
                    watchdog=float(a.get("option_max_density_error", 0.05)),
+                   bulk_viscosity=float(a.get("option_bulk_viscosity", 0.0)),
                    status=_short_status(a.get("status", "")),
                    t_final=float(ds["time"].values[-1]), steps=int(a["steps"]),
                    wall_time_s=float(a["wall_time_s"]))
@@ -93,20 +95,23 @@ def table_rows(runs, refs, s6):
                 row.update(s6.metrics(ds, ref, win))
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
         rows.append(row)
-    rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["watchdog"],
-                             r["shifting_form"]))
+    rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["bulk_viscosity"],
+                             r["watchdog"], r["shifting_form"]))
     return rows
 
 
 COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "particles", "{:d}"),
-           ("c0", "c0", "{:g}"), ("watchdog", "watchdog", "{:g}"),
+           ("c0", "c0", "{:g}"), ("bulk_viscosity", "zeta/rho0", "{:g}"),
+           ("watchdog", "watchdog", "{:g}"),
            ("shifting_form", "shifting", "{}"),
            ("mad_percent", "MAD C_D [%]", "{:.1f}"),
            ("mad_raw_percent", "MAD vs raw ref [%]", "{:.1f}"),
            ("mad_lowpass_percent", "MAD of 0.5 s avg [%]", "{:.1f}"), ("noise", "noise", "{:.3f}"),
+           ("noise_fast", "fast noise", "{:.3f}"),
            ("mean_cd", "mean C_D", "{:.3f}"), ("mean_cd_reference", "ref mean", "{:.3f}"),
            ("mad_no_bulk_percent", "MAD without bulk stress [%]", "{:.1f}"),
            ("noise_no_bulk", "noise without bulk stress", "{:.3f}"),
+           ("noise_fast_no_bulk", "fast noise without bulk stress", "{:.3f}"),
            ("mean_cd_viscous", "mean C_D,v", "{:.3f}"),
            ("mean_cd_viscous_reference", "ref C_D,v", "{:.3f}"),
            ("wall_time_s", "wall time [s]", "{:.0f}"), ("steps", "steps", "{:d}"),
@@ -115,11 +120,13 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
 
 def write_tables(rows, refs, s6, out_dir):
     import csv
-    keys = ["file", "re", "scheme", "particles", "dx", "c0", "shifting", "shifting_form",
+    keys = ["file", "re", "scheme", "particles", "dx", "c0", "bulk_viscosity", "shifting",
+            "shifting_form",
             "watchdog", "mad_percent",
-            "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "mean_cd", "mean_cd_reference",
+            "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "noise_fast",
+            "mean_cd", "mean_cd_reference",
             "mean_cd_viscous", "mean_cd_viscous_reference", "mad_no_bulk_percent",
-            "noise_no_bulk", "mean_cd_no_bulk", "wall_time_s", "steps", "t_final",
+            "noise_no_bulk", "noise_fast_no_bulk", "mean_cd_no_bulk", "wall_time_s", "steps", "t_final",
             "status"]
     with open(out_dir / "spheric6_table.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
@@ -129,10 +136,13 @@ def write_tables(rows, refs, s6, out_dir):
     lines = ["# SPHERIC test 6: drag coefficient against the benchmark reference", "",
              "Window t in [1.5, 8] s. MAD = mean |C_D - C_D,ref| / mean C_D,ref, the reference "
              "smoothed by a centred 0.1 s moving average (its wiggles are numerical); "
-             "'vs raw ref' uses the raw records. noise = RMS of (C_D - its 0.1 s moving "
-             "average). watchdog: the run's bound on |rho/rho0 - 1|. 'MAD of 0.5 s avg': MAD of the 0.5 s moving average of C_D (bias and "
+             "'vs raw ref' uses the raw records. noise = RMS of (C_D - its 0.5 s centred "
+             "moving average) (issue 14's definition); fast noise: the same with a 0.1 s "
+             "average (above about 10 Hz). watchdog: the run's bound on |rho/rho0 - 1|. 'MAD of 0.5 s avg': MAD of the 0.5 s moving average of C_D (bias and "
              "slow drift only). Reference noise by the same measure: "
-             + ", ".join(f"Re {re}: {s6.noise(r['t'], r['cd']):.3f}" for re, r in sorted(refs.items()))
+             + ", ".join(f"Re {re}: {s6.noise(r['t'], r['cd']):.3f} "
+                         f"(fast {s6.noise(r['t'], r['cd'], width=s6.FAST_NOISE_WIDTH):.3f})"
+                         for re, r in sorted(refs.items()))
              + ".", "",
              "| " + " | ".join(c[1] for c in COLUMNS) + " |",
              "|" + "|".join("---" for _ in COLUMNS) + "|"]

@@ -36,7 +36,10 @@ from ..scenes.moving_square import moving_square, square_vertices
 from .driver import Run, checkpoint_path
 
 WINDOW = (1.5, 8.0)
-SMOOTH = 0.1     # s, moving-average width of the noise measure
+SMOOTH = 0.1     # s, moving average of the reference's records (their wiggles are numerical)
+NOISE_WIDTH = 0.5  # s, issue 14's noise: RMS of C_D minus its 0.5 s centred moving average
+FAST_NOISE_WIDTH = SMOOTH  # s, the fast noise (above about 10 Hz; this study's measure until
+                           # 2026-12-21, which the README's older noise figures use)
 LOWPASS = 0.5    # s, moving average that keeps only the slow part of C_D (diagnostic)
 COVER_TOL = 0.01  # s, how far the samples may stop short of the window's end
 
@@ -122,8 +125,8 @@ def moving_average(t, f, width=SMOOTH):
     return out
 
 
-def noise(t, f, window=WINDOW, width=SMOOTH):
-    """RMS of (f - its centred moving average) over the window."""
+def noise(t, f, window=WINDOW, width=NOISE_WIDTH):
+    """RMS of (f - its centred moving average of the given width) over the window."""
     t = np.asarray(t, float)
     r = np.asarray(f, float) - moving_average(t, f, width)
     w = (t >= window[0]) & (t <= window[1])
@@ -144,7 +147,8 @@ def mad_percent(t, cd, ref, window=WINDOW, smooth_reference=True, key="cd"):
 
 
 def metrics(ds, ref, window=WINDOW):
-    """MAD (smoothed and raw reference), noise, parts' MAD, of one run's Dataset; for a
+    """MAD (smoothed and raw reference), noise (NOISE_WIDTH) and fast noise
+    (FAST_NOISE_WIDTH), parts' MAD, of one run's Dataset; for a
     run with a bulk viscosity also the MAD, noise and mean of C_D without its
     bulk stress (``*_no_bulk``: C_D - cd_bulk)."""
     t = ds["time"].values
@@ -156,6 +160,7 @@ def metrics(ds, ref, window=WINDOW):
                mad_lowpass_percent=mad_percent(t, moving_average(t, ds["cd"].values, LOWPASS),
                                                ref, window),
                noise=noise(t, ds["cd"].values, window),
+               noise_fast=noise(t, ds["cd"].values, window, FAST_NOISE_WIDTH),
                mean_cd=float(np.mean(ds["cd"].values[(t >= window[0]) & (t <= window[1])])),
                mean_cd_reference=float(np.mean(ref["cd"][(ref["t"] >= window[0])
                                                          & (ref["t"] <= window[1])])))
@@ -170,7 +175,9 @@ def metrics(ds, ref, window=WINDOW):
         cd = ds["cd"].values - ds["cd_bulk"].values
         w = (t >= window[0]) & (t <= window[1])
         out.update(mad_no_bulk_percent=mad_percent(t, cd, ref, window),
-                   noise_no_bulk=noise(t, cd, window), mean_cd_no_bulk=float(np.mean(cd[w])))
+                   noise_no_bulk=noise(t, cd, window),
+                   noise_fast_no_bulk=noise(t, cd, window, FAST_NOISE_WIDTH),
+                   mean_cd_no_bulk=float(np.mean(cd[w])))
     return out
 
 
