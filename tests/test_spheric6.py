@@ -11,7 +11,7 @@ Bounds, from the resolution study (recoupled, c0 = 20; MAD over t in [1.5, 4]
 of the interval-averaged C_D against the 0.1 s-smoothed reference, in % of
 the reference mean; definitions in ``sphsolver.studies.spheric6``):
 
-    Re    L/dx  particles   MAD [1.5,4]  mean C_D / ref   noise
+    Re    L/dx  particles   MAD [1.5,4]  mean C_D / ref   fast noise (0.1 s)
     50      8     3,136        37.0        2.61 / 2.36    0.50
     50     20    19,600        26.9        2.60 / 2.36    0.20
     150     8     3,136       119          2.46 / 1.75    0.88
@@ -22,11 +22,11 @@ the reference mean; definitions in ``sphsolver.studies.spheric6``):
 (full window [1.5, 8]: results/validation/spheric6_table.md).  Those
 figures are of the paper's shifting; with the fickian form, the study's
 default since it was measured on the Re 100 front (results/spheric6_shifting/),
-the coarse case gives MAD 32.7 %, noise 0.34, the peak 12.0 at t = 0.591 s,
+the coarse case gives MAD 32.7 %, fast noise 0.34, the peak 12.0 at t = 0.591 s,
 mean 1.06 x the reference.  The bound
 MAD < 50 % sits above the coarse value (37 %; 32.7 % with the fickian form) with room for the run-to-run
 spread of this unsteady flow under small perturbations (c0 = 19.9 or
-beta_t = 0.24 instead of 20 and 0.25 give 38.2 and 42.2 %, noise up to 0.61)
+beta_t = 0.24 instead of 20 and 0.25 give 38.2 and 42.2 %, fast noise up to 0.61)
 and well below the 100 % of a vanishing or sign-flipped force.  The test also checks:
 
 * C_D = 0 at t = 0 (fluid at rest, p = 0) and |C_D| < 0.05 for t <= 0.05
@@ -43,7 +43,7 @@ and well below the 100 % of a vanishing or sign-flipped force.  The test also ch
 * the mean over [1.5, 4] within (0.9, 1.3) x the reference mean (1.11);
 * the fast noise (RMS of C_D minus its 0.1 s moving average) below 0.8 (0.50;
   0.34 with the fickian form), and the noise of issue 14's definition (a
-  0.5 s moving average, which keeps the 2-10 Hz band in) below 1.2 (0.74;
+  0.5 s moving average, whose residual keeps the 2-7 Hz band in) below 1.2 (0.74;
   0.66 and 0.73 with the perturbations above; measured on an AMD EPYC host,
   where the same run gives MAD 33.2 %: the flow is chaotic, so another CPU's
   last bits move the figures by a few per cent);

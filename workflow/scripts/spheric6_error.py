@@ -66,7 +66,8 @@ def bands(paths):
         row = dict(run=p.stem, re=float(a["re"]), scheme=a["scheme"],
                    n_fluid=int(a["n_fluid"]), c0=float(a["c0"]),
                    bulk_viscosity=float(a.get("option_bulk_viscosity", 0.0)),
-                   mad_percent=m["mad_percent"], noise=m["noise"], mean_cd=m["mean_cd"],
+                   mad_percent=m["mad_percent"], noise=m["noise"], noise_fast=m["noise_fast"],
+                   mean_cd=m["mean_cd"],
                    wall_time_s=float(a["wall_time_s"]))
         row.update(se.band_errors(ds, ref))
         out.append(row)

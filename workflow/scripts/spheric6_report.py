@@ -112,6 +112,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
            ("mad_no_bulk_percent", "MAD without bulk stress [%]", "{:.1f}"),
            ("noise_no_bulk", "noise without bulk stress", "{:.3f}"),
            ("noise_fast_no_bulk", "fast noise without bulk stress", "{:.3f}"),
+           ("mean_cd_no_bulk", "mean C_D without bulk stress", "{:.3f}"),
            ("mean_cd_viscous", "mean C_D,v", "{:.3f}"),
            ("mean_cd_viscous_reference", "ref C_D,v", "{:.3f}"),
            ("wall_time_s", "wall time [s]", "{:.0f}"), ("steps", "steps", "{:d}"),

@@ -14,12 +14,15 @@ Metrics over the window t in [1.5, 8] (after the acceleration pulse):
 
 * MAD % = mean |C_D(t) - C_D,ref(t)| / mean C_D,ref x 100, the simulation
   interpolated linearly to the reference times.  The reference is first
-  smoothed by the same centred 0.1 s moving average used for the noise,
+  smoothed by a centred 0.1 s moving average (SMOOTH),
   because its high-frequency wiggles are numerical and "to be ignored when
   comparing" (reference README); ``mad_raw_percent`` uses the raw records.
-* noise = RMS of (C_D - its centred 0.1 s moving average) (the reference's own
-  noise by this definition is 0.045 at Re = 150; 0.047 in the task statement,
-  whose exact window convention is not known).
+* noise = RMS of (C_D - its centred 0.5 s moving average) (NOISE_WIDTH, issue
+  14's definition; the reference's own noise by it is 0.057-0.060), and the
+  fast noise ``noise_fast`` = the same with 0.1 s (FAST_NOISE_WIDTH; the
+  residual of a 0.1 s average passes above about 7 Hz; reference 0.045 at
+  Re = 150, 0.047 in the task statement, whose window convention is not known),
+  this study's measure until 2026-12-21.
 * MAD of the 0.5 s moving average of C_D ("lowpass", a diagnostic): the part of
   the deviation that is not oscillation faster than ~2 Hz (bias and slow drift).
 """
@@ -170,8 +173,9 @@ def metrics(ds, ref, window=WINDOW):
     out["mean_cd_viscous_reference"] = float(np.mean(ref["cd_viscous"][wv]))
     if "cd_bulk" in ds and np.any(ds["cd_bulk"].values != 0.0):
         # the same run's drag without the bulk stress zeta (div V) I, an acoustic
-        # damper that vanishes with div V in the incompressible limit: the force
-        # on the thermodynamic pressure p (forces.body_force adds -zeta div V)
+        # damper that vanishes with div V in the incompressible limit: the drag of
+        # the thermodynamic pressure p plus the viscous stress (body_force integrates
+        # p - zeta div V; cd_bulk is the -zeta div V part)
         cd = ds["cd"].values - ds["cd_bulk"].values
         w = (t >= window[0]) & (t <= window[1])
         out.update(mad_no_bulk_percent=mad_percent(t, cd, ref, window),
