@@ -41,7 +41,7 @@ from .driver import Run, checkpoint_path
 WINDOW = (1.5, 8.0)
 SMOOTH = 0.1     # s, moving average of the reference's records (their wiggles are numerical)
 NOISE_WIDTH = 0.5  # s, issue 14's noise: RMS of C_D minus its 0.5 s centred moving average
-FAST_NOISE_WIDTH = SMOOTH  # s, the fast noise (above about 10 Hz; this study's measure until
+FAST_NOISE_WIDTH = SMOOTH  # s, the fast noise (above about 7 Hz; this study's measure until
                            # 2026-12-21, which the README's older noise figures use)
 LOWPASS = 0.5    # s, moving average that keeps only the slow part of C_D (diagnostic)
 COVER_TOL = 0.01  # s, how far the samples may stop short of the window's end
@@ -155,6 +155,7 @@ def metrics(ds, ref, window=WINDOW):
     run with a bulk viscosity also the MAD, noise and mean of C_D without its
     bulk stress (``*_no_bulk``: C_D - cd_bulk)."""
     t = ds["time"].values
+    w = (t >= window[0]) & (t <= window[1])
     out = dict(mad_percent=mad_percent(t, ds["cd"].values, ref, window),
                mad_raw_percent=mad_percent(t, ds["cd"].values, ref, window,
                                            smooth_reference=False),
@@ -164,7 +165,7 @@ def metrics(ds, ref, window=WINDOW):
                                                ref, window),
                noise=noise(t, ds["cd"].values, window),
                noise_fast=noise(t, ds["cd"].values, window, FAST_NOISE_WIDTH),
-               mean_cd=float(np.mean(ds["cd"].values[(t >= window[0]) & (t <= window[1])])),
+               mean_cd=float(np.mean(ds["cd"].values[w])),
                mean_cd_reference=float(np.mean(ref["cd"][(ref["t"] >= window[0])
                                                          & (ref["t"] <= window[1])])))
     wv = (ref["t"] >= window[0]) & (ref["t"] <= window[1])
@@ -177,7 +178,6 @@ def metrics(ds, ref, window=WINDOW):
         # the thermodynamic pressure p plus the viscous stress (body_force integrates
         # p - zeta div V; cd_bulk is the -zeta div V part)
         cd = ds["cd"].values - ds["cd_bulk"].values
-        w = (t >= window[0]) & (t <= window[1])
         out.update(mad_no_bulk_percent=mad_percent(t, cd, ref, window),
                    noise_no_bulk=noise(t, cd, window),
                    noise_fast_no_bulk=noise(t, cd, window, FAST_NOISE_WIDTH),
