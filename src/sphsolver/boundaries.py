@@ -26,7 +26,15 @@ so that corners and curved or moving walls need no special case):
   p_b = sum_f [p_f + rho_f (g - a_b) . (r_b - r_f)] W / sum W,
   i.e. dp/dn = rho (g - a) . n (no normal acceleration of the fluid relative
   to the wall, the condition of [FM2012]), which is dp/dn = 0 for fixed walls,
-  walls in uniform motion and thin blades rotating at constant omega.
+  walls in uniform motion and thin blades rotating at constant omega.  The
+  momentum equation at a no-slip wall holds one more term, the viscous
+  stress: grad p = rho (g - a) + mu lap u.  With
+  SolverOptions.viscous_wall_pressure it is kept,
+      p_b = sum_f [p_f + rho_f (g - a_b + nu lap u_f) . (r_b - r_f)] W / sum W,
+  lap u_f the fluid's Laplacian of eq. 8 (the term Adami et al. leave out).
+  It scales as 1/Re, as SPHERIC test 6's pressure-drag excess, but measured
+  at Re 50 (9,604 particles, c0 = 40, to t = 8 s) it raises the pressure drag
+  from 2.115 to 2.150 against the reference's 1.946: off by default.
 * concentration, eq. 35 [SSF2014, eq. 35]: C_b = sum_f C_f W / sum W
   (insulated wall, dC/dn = 0).
 A boundary particle that sees no fluid keeps U(r_b), p0 and C = 0; no fluid
@@ -120,14 +128,17 @@ def velocity_coupling(nf, start, nbr, rx, ry, w, bnx, bny, bdepth):
 
 
 @nb.njit(cache=True, parallel=True)
-def boundary_pressure(nf, start, nbr, rx, ry, w, gax, gay, p, rho, p0):
-    """Fill p[nf:] from the fluid: p_b = sum [p_f + rho_f (g - a_b).(r_b - r_f)] W / sum W.
+def boundary_pressure(nf, start, nbr, rx, ry, w, gax, gay, p, rho, p0, fax, fay):
+    """Fill p[nf:] from the fluid: p_b = sum [p_f + rho_f (g - a_b + A_f).(r_b - r_f)] W / sum W.
 
     [SSF2014, eq. 37], [ADAMI2012]
 
-    gax, gay: g - a_b per boundary particle.
+    gax, gay: g - a_b per boundary particle.  fax, fay: the fluid's viscous
+    acceleration A_f = nu lap u_f (indexed like p; module docstring), or empty
+    arrays for the condition of eq. 37 as printed (A = 0).
     """
     nb_ = gax.size
+    viscous = fax.size > 0
     for b in nb.prange(nb_):
         i = nf + b
         s = 0.0
@@ -136,7 +147,11 @@ def boundary_pressure(nf, start, nbr, rx, ry, w, gax, gay, p, rho, p0):
             j = nbr[k]
             wk = w[k]
             s += wk
-            sp += (p[j] + rho[j] * (gax[b] * rx[k] + gay[b] * ry[k])) * wk
+            if viscous:
+                sp += (p[j] + rho[j] * ((gax[b] + fax[j]) * rx[k]
+                                        + (gay[b] + fay[j]) * ry[k])) * wk
+            else:
+                sp += (p[j] + rho[j] * (gax[b] * rx[k] + gay[b] * ry[k])) * wk
         p[i] = sp / s if s > 0.0 else p0
 
 

@@ -154,9 +154,10 @@ def boundary_surface(boundary, dx):
 
 @nb.njit(cache=True)
 def _surface_values(ex, ey, enx, eny, eu, ev, egx, egy, fx, fy, fu, fv, fp, frho, fV, fd,
-                    h, tol, mode):
+                    fax, fay, h, tol, mode):
     """Per element: pressure, velocity gradient (dudx, dudy, dvdx, dvdy), #fluid seen,
-    and the Shepard mean of the fluid's fd (div V)."""
+    and the Shepard mean of the fluid's fd (div V).  fax, fay: the fluid's nu lap u
+    in the wall pressure (zero: eq. 37 as printed; boundaries module docstring)."""
     ne = ex.size
     nf = fx.size
     p = np.zeros(ne)
@@ -185,7 +186,7 @@ def _surface_values(ex, ey, enx, eny, eu, ev, egx, egy, fx, fy, fu, fv, fp, frho
             w = wendland_w(r, h)
             cnt[e] += 1
             sw += w
-            sp += (fp[f] + frho[f] * (egx[e] * rx + egy[e] * ry)) * w
+            sp += (fp[f] + frho[f] * ((egx[e] + fax[f]) * rx + (egy[e] + fay[f]) * ry)) * w
             sd += fd[f] * w
             dx_ = -rx
             dy_ = -ry
@@ -366,6 +367,9 @@ def body_force(sim, body, surface=None, pressure="shepard", elements=False,
     if bulk_viscosity is None:
         bulk_viscosity = sim.opt.bulk_viscosity
     div = sim.velocity_divergence()[idx] if bulk_viscosity > 0.0 else np.zeros(idx.size)
+    # the wall pressure's viscous term, as the solver's last step had it
+    fax, fay = ((a[:nf][idx] for a in sim.wall_accel) if sim.wall_accel is not None
+                else (np.zeros(idx.size), np.zeros(idx.size)))
     p, G, cnt, div_e = _surface_values(
         np.ascontiguousarray(ex), np.ascontiguousarray(ey), np.ascontiguousarray(enx),
         np.ascontiguousarray(eny), np.ascontiguousarray(eu, float) * np.ones_like(ex),
@@ -373,7 +377,7 @@ def body_force(sim, body, surface=None, pressure="shepard", elements=False,
         np.ascontiguousarray(g[0] - eax) * np.ones_like(ex),
         np.ascontiguousarray(g[1] - eay) * np.ones_like(ex),
         fx[idx], fy[idx], s.u[:nf][idx], s.v[:nf][idx], s.p[:nf][idx], rho,
-        s.m[:nf][idx] / rho, div, float(h), 0.2 * float(h), PRESSURE_MODES[pressure])
+        s.m[:nf][idx] / rho, div, fax, fay, float(h), 0.2 * float(h), PRESSURE_MODES[pressure])
     p = p - sc.p0 * (cnt > 0)     # gauge: a uniform p0 exerts no net force on a closed body
     p_bulk = sc.rho0 * bulk_viscosity * div_e
     mu = sc.rho0 * sc.nu
@@ -525,10 +529,12 @@ def pairwise_force(sim, body):
     g = np.asarray(sc.g, float)
     p = np.concatenate([s.p[idx], np.zeros(bs.x.size)])
     rho = np.concatenate([s.rho[idx], np.zeros(bs.x.size)])
+    accel = ((np.concatenate([a[:sim.nf][idx], np.zeros(bs.x.size)]) for a in sim.wall_accel)
+             if sim.wall_accel is not None else (np.empty(0), np.empty(0)))
     boundaries.boundary_pressure(nf, nl.start, nl.j, nl.rx, nl.ry, nl.w,
                                  np.ascontiguousarray(g[0] - bax * np.ones_like(bx)),
                                  np.ascontiguousarray(g[1] - bay * np.ones_like(bx)),
-                                 p, rho, sc.p0)
+                                 p, rho, sc.p0, *accel)
     rho[nf:] = sc.rho0 + (p[nf:] - sc.p0) / sc.c0 ** 2
     u = np.concatenate([s.u[idx], np.zeros(bs.x.size)])
     v = np.concatenate([s.v[idx], np.zeros(bs.x.size)])

@@ -89,6 +89,8 @@ class SolverOptions:
     condition_limit: float = CONDITION_LIMIT  # bound on the corrections' conditioning; inf: none
     wall_clearance: float = 0.0        # no-penetration: fluid kept >= this x dx in front of
     #                                    walls (boundaries.wall_clearance); 0: off
+    viscous_wall_pressure: bool = False  # wall pressure with mu lap u . n (boundaries); off:
+    #                                    dp/dn = rho (g - a) . n, eq. 37 as printed
 
     def validate(self):
         if self.scheme not in SCHEMES:
@@ -127,6 +129,9 @@ class SolverOptions:
         if not 0.0 <= self.wall_clearance < 0.5:
             raise ValueError(f"wall_clearance: must be in [0, 0.5) (a fraction of dx; the "
                              f"first fluid row sits at dx / 2; 0: off), got {self.wall_clearance}")
+        if not isinstance(self.viscous_wall_pressure, bool):
+            raise ValueError(f"viscous_wall_pressure: must be true or false, got "
+                             f"{self.viscous_wall_pressure!r}")
         if not self.max_density_error > 0.0:
             raise ValueError(f"max_density_error: must be > 0, got {self.max_density_error}")
         return self

@@ -44,8 +44,9 @@ already computed for the current positions), the state and
 Laplacian the step should compute in the same pass (the concentration), and
 ``conservative``: fields that need only the conservative Laplacian.  It
 returns the new fluid velocity, density and pressure, the gradients that
-shifting needs, the extra fields' gradients and Laplacians, and the
-conservative Laplacians.
+shifting needs, the extra fields' gradients and Laplacians, the
+conservative Laplacians, and the viscous acceleration nu lap V^n that the
+wall pressure used (None unless SolverOptions.viscous_wall_pressure).
 """
 
 from dataclasses import dataclass
@@ -90,11 +91,31 @@ def _boundary_velocity(ctx, u, v):
                          ctx.bdepth, ctx.bu, ctx.bv, ctx.bomega, u, v)
 
 
-def _boundary_pressure(ctx, p, rho):
-    """Wall and ghost pressures, dp/dn = rho (g - a) . n [SSF2014, eq. 37], [ADAMI2012]."""
+_NO_ACCEL = (np.empty(0), np.empty(0))
+
+
+def _boundary_pressure(ctx, p, rho, accel=None):
+    """Wall and ghost pressures, dp/dn = rho (g - a) . n [SSF2014, eq. 37], [ADAMI2012],
+    plus mu lap u . n with SolverOptions.viscous_wall_pressure (boundaries module
+    docstring): accel = the fluid's nu lap u (default ctx.wall_accel, the last
+    step's), None for none."""
     nl = ctx.nl
+    fax, fay = (accel if accel is not None else ctx.wall_accel) or _NO_ACCEL
     bc.boundary_pressure(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bgax, ctx.bgay,
-                         p, rho, ctx.p0)
+                         p, rho, ctx.p0, fax, fay)
+
+
+def _wall_accel(ctx, lap_u, lap_v):
+    """This step's nu lap V^n over all particles (zero on the boundary) for
+    :func:`_boundary_pressure`, or None where the option is off."""
+    if ctx.wall_accel is None:
+        return None
+    n = ctx.V.size
+    ax = np.zeros(n)
+    ay = np.zeros(n)
+    ax[:ctx.nf] = ctx.nu * lap_u
+    ay[:ctx.nf] = ctx.nu * lap_v
+    return ax, ay
 
 
 def _divergence(ctx, u, v):
@@ -314,8 +335,9 @@ def step_recoupled(ctx, s, dt, extra=(), conservative=()):
     _boundary_velocity(ctx, ufull, vfull)
     rho_new = RECOUPLED_DENSITY(DensityInputs(ctx, s, dt, s.rho[:nf], grads[0], grads[1],
                                               lap_p=laps[2], u_star=ufull, v_star=vfull))
-    return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
-            + (grads[3:], laps[3:], lapc))
+    accel = _wall_accel(ctx, laps[0], laps[1])
+    return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads, accel)
+            + (grads[3:], laps[3:], lapc, accel))
 
 
 def step_standard(ctx, s, dt, extra=(), conservative=()):
@@ -330,11 +352,12 @@ def step_standard(ctx, s, dt, extra=(), conservative=()):
     grads, laps, lapc, rkc = _grad_lap(ctx, s, fields, conservative)
     us, vs = _viscous_update(ctx, s, dt, laps[0], laps[1], rkc)
     rho_new = STANDARD_DENSITY(DensityInputs(ctx, s, dt, s.rho[:ctx.nf], grads[0], grads[1]))
-    return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads)
-            + (grads[2:], laps[2:], lapc))
+    accel = _wall_accel(ctx, laps[0], laps[1])
+    return (_pressure_correction(ctx, s, dt, us, vs, rho_new, grads, accel)
+            + (grads[2:], laps[2:], lapc, accel))
 
 
-def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads):
+def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads, accel=None):
     """Shared tail: p^{n+1} from eq. 15, V^{n+1} = V* - dt grad p^{n+1} / rho^{n+1}.
 
     [SSF2014, eq. 15], [SSF2014, eq. 25].  With a bulk viscosity zeta
@@ -346,14 +369,15 @@ def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads):
     the step's corrected velocity gradient, carried to the walls by Shepard
     interpolation (zero normal gradient).  Explicit and lagged: stable_dt adds
     dt <= beta_t BULK_LIMIT dx^2 / (zeta / rho0), and the re-coupling term of
-    eq. 24 leaves the bulk stress out.
+    eq. 24 leaves the bulk stress out.  accel: this step's nu lap V^n for the
+    wall pressure (:func:`_boundary_pressure`), or None.
     """
     nf = ctx.nf
     p_new = s.p.copy()
     p_new[:nf] = ctx.p0 + ctx.c0 ** 2 * (rho_new - ctx.rho0)
     rho_full = s.rho.copy()
     rho_full[:nf] = rho_new
-    _boundary_pressure(ctx, p_new, rho_full)
+    _boundary_pressure(ctx, p_new, rho_full, accel)
     if ctx.bulk_viscosity > 0.0:
         div = np.zeros(s.u.size)
         div[:nf] = grads[0][:, 0] + grads[1][:, 1]

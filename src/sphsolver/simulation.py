@@ -87,6 +87,8 @@ class _Context:
     viscous_preconditioner: object = None  # its viscous.Preconditioner, kept by the Simulation
     viscous_refresh: bool = True    # refactorise it this step (particles re-ordered)
     chebyshev: bool = False         # the RKC viscous predictor (viscous.rkc_update)
+    wall_accel: tuple = None        # (ax, ay) = nu lap V of the last step over all particles,
+    #                                 for the wall pressure (viscous_wall_pressure); None: off
 
 
 @nb.njit(cache=True)
@@ -218,6 +220,8 @@ class Simulation:
         self.periodic = np.array(sc.periodic, np.bool_)
         self.g = np.asarray(sc.g, float)
         self.h = sc.h
+        # the last step's nu lap V, for the wall pressure (SolverOptions.viscous_wall_pressure)
+        self.wall_accel = (np.zeros(n), np.zeros(n)) if self.opt.viscous_wall_pressure else None
         if len(sc.bodies) and np.any(self.bdepth < -1e-12):
             raise ValueError("boundary depth must be >= 0")
 
@@ -329,7 +333,8 @@ class Simulation:
                         viscous_rtol=self.opt.viscous_rtol,
                         viscous_theta=self.opt.viscous_theta,
                         viscous_preconditioner=self._preconditioner,
-                        viscous_refresh=self.nstep % self.opt.reorder_every == 0)
+                        viscous_refresh=self.nstep % self.opt.reorder_every == 0,
+                        wall_accel=self.wall_accel)
 
     def _concentration_boundary(self, ctx):
         """Wall and ghost C from the fluid: insulated walls, dC/dn = 0 (eq. 35)."""
@@ -352,7 +357,7 @@ class Simulation:
         if fused:
             self._concentration_boundary(ctx)
         try:
-            u, v, rho, p, gu, gv, gp, gx_, lx_, lc_ = self.step_fn(
+            u, v, rho, p, gu, gv, gp, gx_, lx_, lc_, accel = self.step_fn(
                 ctx, s, dt, (s.C,) if fused else (), (s.C,) if has_C and not fused else ())
         except ViscousSolveFailed as err:   # the watchdog's form: when, where, what
             i = err.row
@@ -360,6 +365,8 @@ class Simulation:
                                      (float(s.x[i]), float(s.y[i])), str(err)) from None
         s.u[:nf], s.v[:nf], s.rho[:nf], s.p[:nf] = u, v, rho, p
         self._grad_v = (gu, gv)   # kept for diagnostics (viscous_dissipation)
+        if accel is not None:
+            self.wall_accel = accel
         if has_C:
             gC, lapC = (gx_[0], lx_[0]) if fused else (None, lc_[0])
             s.C[:nf] += dt * (sc.alpha * lapC)
@@ -443,6 +450,8 @@ class Simulation:
             a[:nf] = a[:nf][perm]
         if s.C is not None:
             s.C[:nf] = s.C[:nf][perm]
+        for a in self.wall_accel or ():
+            a[:nf] = a[:nf][perm]
         self.ids = self.ids[perm]
 
     def _watchdog(self):
@@ -535,6 +544,8 @@ class Simulation:
         # the body speed of the last step enters the next stable_dt (eq. 28)
         d["body_speed"] = np.float64(self._body_speed())
         d["clearance_acted"] = np.int64(self.clearance_acted)
+        if self.wall_accel is not None:
+            d["wall_accel_x"], d["wall_accel_y"] = (a.copy() for a in self.wall_accel)
         d.update(self.search.state())
         return d
 
@@ -553,6 +564,9 @@ class Simulation:
         self.dt = float(d["dt"])
         self._bspeed = float(d.get("body_speed", 0.0))
         self.clearance_acted = int(d.get("clearance_acted", 0))
+        if self.wall_accel is not None and "wall_accel_x" in d:
+            self.wall_accel = (np.asarray(d["wall_accel_x"], float).copy(),
+                               np.asarray(d["wall_accel_y"], float).copy())
         self.search.set_state(d)
         self.__dict__.pop("_grad_v", None)   # the last step's gradients: not this state's
 

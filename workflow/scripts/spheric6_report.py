@@ -60,7 +60,14 @@ def run_label(ds):
     a = ds.attrs
     zeta = float(a.get("option_bulk_viscosity", 0.0))
     return (f"{a['scheme']}, {int(a['n_fluid'])} particles, c0 = {a['c0']:g}, "
-            f"{shifting_form_of(ds.attrs)} shifting" + (f", zeta/rho0 = {zeta:g}" if zeta else ""))
+            f"{shifting_form_of(ds.attrs)} shifting" + (f", zeta/rho0 = {zeta:g}" if zeta else "")
+            + (", viscous wall pressure" if _wall_pressure(a) == "viscous" else ""))
+
+
+def _wall_pressure(attrs):
+    """'viscous' for a run with SolverOptions.viscous_wall_pressure, else 'eq. 37'."""
+    on = str(attrs.get("option_viscous_wall_pressure", "False")).lower() in ("true", "1")
+    return "viscous" if on else "eq. 37"
 
 
 def _short_status(status):
@@ -82,6 +89,7 @@ def table_rows(runs, refs, s6):
                    shifting_form=shifting_form_of(ds.attrs),
                    watchdog=float(a.get("option_max_density_error", 0.05)),
                    bulk_viscosity=float(a.get("option_bulk_viscosity", 0.0)),
+                   wall_pressure=_wall_pressure(a),
                    status=_short_status(a.get("status", "")),
                    t_final=float(ds["time"].values[-1]), steps=int(a["steps"]),
                    wall_time_s=float(a["wall_time_s"]))
@@ -96,14 +104,14 @@ def table_rows(runs, refs, s6):
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
         rows.append(row)
     rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["bulk_viscosity"],
-                             r["watchdog"], r["shifting_form"]))
+                             r["watchdog"], r["shifting_form"], r["wall_pressure"]))
     return rows
 
 
 COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "particles", "{:d}"),
            ("c0", "c0", "{:g}"), ("bulk_viscosity", "zeta/rho0", "{:g}"),
            ("watchdog", "watchdog", "{:g}"),
-           ("shifting_form", "shifting", "{}"),
+           ("shifting_form", "shifting", "{}"), ("wall_pressure", "wall pressure", "{}"),
            ("mad_percent", "MAD C_D [%]", "{:.1f}"),
            ("mad_raw_percent", "MAD vs raw ref [%]", "{:.1f}"),
            ("mad_lowpass_percent", "MAD of 0.5 s avg [%]", "{:.1f}"), ("noise", "noise", "{:.3f}"),
@@ -122,7 +130,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
 def write_tables(rows, refs, s6, out_dir):
     import csv
     keys = ["file", "re", "scheme", "particles", "dx", "c0", "bulk_viscosity", "shifting",
-            "shifting_form",
+            "shifting_form", "wall_pressure",
             "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "noise_fast",
             "mean_cd", "mean_cd_reference",
