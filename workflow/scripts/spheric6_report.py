@@ -61,13 +61,21 @@ def run_label(ds):
     zeta = float(a.get("option_bulk_viscosity", 0.0))
     return (f"{a['scheme']}, {int(a['n_fluid'])} particles, c0 = {a['c0']:g}, "
             f"{shifting_form_of(ds.attrs)} shifting" + (f", zeta/rho0 = {zeta:g}" if zeta else "")
-            + (", viscous wall pressure" if _wall_pressure(a) == "viscous" else ""))
+            + (", viscous wall pressure" if _viscous_wall_pressure(a) else "")
+            + (f", {a['pressure_evaluation']} surface pressure"
+               if a.get("pressure_evaluation", "shepard") != "shepard" else ""))
+
+
+def _viscous_wall_pressure(attrs):
+    return str(attrs.get("option_viscous_wall_pressure", "False")).lower() in ("true", "1")
 
 
 def _wall_pressure(attrs):
-    """'viscous' for a run with SolverOptions.viscous_wall_pressure, else 'eq. 37'."""
-    on = str(attrs.get("option_viscous_wall_pressure", "False")).lower() in ("true", "1")
-    return "viscous" if on else "eq. 37"
+    """The wall-pressure condition and the force's surface pressure: 'eq. 37, shepard'
+    (the default), 'viscous, ...' with SolverOptions.viscous_wall_pressure, '..., linear'
+    for spheric6.py --pressure linear."""
+    return (("viscous" if _viscous_wall_pressure(attrs) else "eq. 37") + ", "
+            + str(attrs.get("pressure_evaluation", "shepard")))
 
 
 def _short_status(status):
