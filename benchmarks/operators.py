@@ -11,6 +11,11 @@ call so that Numba compilation is excluded):
   gradient     operators.gradient of one scalar
   laplacian    operators.laplacian of one scalar (its gradient given)
   divergence   operators.divergence
+  gradient (recomputed), divergence (recomputed)
+               operators.gradient_recomputed / divergence_recomputed: the same
+               operators with r_ij and grad W recomputed from the positions
+               instead of loaded from the list (issue 12: flops against
+               memory traffic)
   corrections  operators.corrections: B, B^, the Laplacian's E vector and the
                shifting vector in one pass (what the solver calls)
   grad+lap     operators.gradient_laplacian of one scalar: both in one pass
@@ -107,6 +112,10 @@ def bench_size(n_req, repeats, threads, jitter, seed):
         "laplacian": lambda: op.laplacian(n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.gx,
                                           nl.gy, V, Bh, f, grad),
         "divergence": lambda: op.divergence(n, nl.start, nl.j, nl.gx, nl.gy, V, B, u, v),
+        "gradient (recomputed)": lambda: op.gradient_recomputed(n, nl.start, nl.j, x, y, h,
+                                                                V, B, f),
+        "divergence (recomputed)": lambda: op.divergence_recomputed(n, nl.start, nl.j, x, y,
+                                                                    h, V, B, u, v),
     }
     _, _, E, _ = op.corrections(n, nl.start, nl.j, nl.rx, nl.ry, nl.r, nl.w, nl.gx, nl.gy, V)
     m_, rho_, none = V * 1000.0, np.full(n, 1000.0), np.empty((0, n))
@@ -183,7 +192,7 @@ def machine_info():
 
 
 COLS = ("build", "refresh", "B+B^", "gradient", "laplacian", "divergence", "corrections",
-        "grad+lap", "fickian")
+        "grad+lap", "fickian", "gradient (recomputed)", "divergence (recomputed)")
 
 
 def table(results, unit="us_per_particle"):

@@ -9,6 +9,7 @@ settings and one option changed at a time:
   wall_clearance=0.25 the no-penetration limit on
   density_diffusion   delta-SPH, delta = 0.1
   bulk_viscosity=3    the bulk stress zeta div V (acoustic damper), zeta / rho0 = 3
+  viscous_wall_pressure the wall pressure with mu lap u . n (boundaries.boundary_pressure)
 
 and one evaluation of the force on the square by the surface integral
 (forces.body_force) and by the pairwise sum (forces.pairwise_force).
@@ -33,7 +34,8 @@ sys.path.insert(0, str(ROOT / "src"))
 VARIANTS = {"default": {}, "condition_limit=inf": {"condition_limit": float("inf")},
             "wall_clearance=0.25": {"wall_clearance": 0.25},
             "density_diffusion=0.1": {"density_diffusion": 0.1},
-            "bulk_viscosity=3": {"bulk_viscosity": 3.0}}
+            "bulk_viscosity=3": {"bulk_viscosity": 3.0},
+            "viscous_wall_pressure": {"viscous_wall_pressure": True}}
 
 
 def _median_block(fn, steps, repeats):

@@ -562,3 +562,21 @@ def test_solver_option_condition_limit_is_checked():
     with pytest.raises(ValueError, match="condition_limit"):
         SolverOptions(condition_limit=1.0).validate()
     assert SolverOptions(condition_limit=np.inf).validate().condition_limit == np.inf
+
+
+# ---------------------------------------------------------------- pair geometry recomputed
+@pytest.mark.parametrize("kind", ["jittered", "random"])
+def test_recomputed_pair_geometry_matches_the_stored_list(kind):
+    """gradient_recomputed and divergence_recomputed (issue 12's benchmark of
+    flops against memory traffic) recompute r_ij and grad W from the positions
+    with neighbours._fill's formula: the same sums as gradient and divergence up
+    to the round-off of the fused multiply-adds fastmath allows."""
+    s = arrangement(kind, 0)
+    nl = s.nl
+    f = np.array([np.sin(3 * s.x) * s.y, np.cos(2 * s.y) + s.x])
+    g0 = s.grad(f)
+    g1 = op.gradient_recomputed(s.n, nl.start, nl.j, s.x, s.y, s.h, s.V, s.B, f)
+    np.testing.assert_allclose(g1, g0, rtol=0, atol=1e-12 * np.abs(g0).max())
+    d0 = s.div(f[0], f[1])
+    d1 = op.divergence_recomputed(s.n, nl.start, nl.j, s.x, s.y, s.h, s.V, s.B, f[0], f[1])
+    np.testing.assert_allclose(d1, d0, rtol=0, atol=1e-12 * np.abs(d0).max())

@@ -22,6 +22,8 @@ import math
 import numba as nb
 import numpy as np
 
+from .kernel import wendland_w_f
+
 # relative determinant below which a correction matrix counts as singular
 SINGULAR_TOL = 1e-6
 
@@ -418,6 +420,61 @@ def divergence(nf, start, nbr, gx, gy, V, B, u, v):
             j = nbr[k]
             cx = b11 * gx[k] + b12 * gy[k]
             cy = b21 * gx[k] + b22 * gy[k]
+            s += V[j] * ((u[j] - u[i]) * cx + (v[j] - v[i]) * cy)
+        out[i] = s
+    return out
+
+
+# The two operators below recompute the pair geometry from the positions instead
+# of loading it from the neighbour list (issue 12: flops against memory traffic,
+# measured by benchmarks/operators.py).  Non-periodic domains only.
+@nb.njit(cache=True, inline="always")
+def _pair_gradient(x, y, i, j, inv_h, w0):
+    """grad_i W_ij = F(|r_ij|) r_ij from the positions, as neighbours._fill stores it."""
+    rx = x[i] - x[j]
+    ry = y[i] - y[j]
+    _, f = wendland_w_f(math.sqrt(rx * rx + ry * ry), inv_h, w0)
+    return f * rx, f * ry
+
+
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
+def gradient_recomputed(nf, start, nbr, x, y, h, V, B, f):
+    """:func:`gradient` (eq. 4) with grad W recomputed per pair from x, y [BL1999]."""
+    nfield = f.shape[0]
+    out = np.empty((nfield, nf, 2))
+    inv_h = 1.0 / h
+    w0 = 7.0 / (math.pi * h * h)
+    for i in nb.prange(nf):
+        b11 = B[i, 0]; b12 = B[i, 1]; b21 = B[i, 2]; b22 = B[i, 3]
+        for q in range(nfield):
+            sx = 0.0
+            sy = 0.0
+            fi = f[q, i]
+            for k in range(start[i], start[i + 1]):
+                j = nbr[k]
+                gxk, gyk = _pair_gradient(x, y, i, j, inv_h, w0)
+                df = V[j] * (f[q, j] - fi)
+                sx += df * gxk
+                sy += df * gyk
+            out[q, i, 0] = b11 * sx + b12 * sy
+            out[q, i, 1] = b21 * sx + b22 * sy
+    return out
+
+
+@nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
+def divergence_recomputed(nf, start, nbr, x, y, h, V, B, u, v):
+    """:func:`divergence` (eq. 5) with grad W recomputed per pair from x, y [BL1999]."""
+    out = np.zeros(nf)
+    inv_h = 1.0 / h
+    w0 = 7.0 / (math.pi * h * h)
+    for i in nb.prange(nf):
+        b11 = B[i, 0]; b12 = B[i, 1]; b21 = B[i, 2]; b22 = B[i, 3]
+        s = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = nbr[k]
+            gxk, gyk = _pair_gradient(x, y, i, j, inv_h, w0)
+            cx = b11 * gxk + b12 * gyk
+            cy = b21 * gxk + b22 * gyk
             s += V[j] * ((u[j] - u[i]) * cx + (v[j] - v[i]) * cy)
         out[i] = s
     return out
