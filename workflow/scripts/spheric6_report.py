@@ -98,6 +98,7 @@ def table_rows(runs, refs, s6):
                    watchdog=float(a.get("option_max_density_error", 0.05)),
                    bulk_viscosity=float(a.get("option_bulk_viscosity", 0.0)),
                    wall_pressure=_wall_pressure(a),
+                   wall_clearance=float(a.get("option_wall_clearance", 0.0)),
                    status=_short_status(a.get("status", "")),
                    t_final=float(ds["time"].values[-1]), steps=int(a["steps"]),
                    wall_time_s=float(a["wall_time_s"]))
@@ -112,7 +113,8 @@ def table_rows(runs, refs, s6):
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
         rows.append(row)
     rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["bulk_viscosity"],
-                             r["watchdog"], r["shifting_form"], r["wall_pressure"]))
+                             r["watchdog"], r["shifting_form"], r["wall_pressure"],
+                             r["wall_clearance"]))
     return rows
 
 
@@ -120,6 +122,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
            ("c0", "c0", "{:g}"), ("bulk_viscosity", "zeta/rho0", "{:g}"),
            ("watchdog", "watchdog", "{:g}"),
            ("shifting_form", "shifting", "{}"), ("wall_pressure", "wall pressure", "{}"),
+           ("wall_clearance", "wall clearance [dx]", "{:g}"),
            ("mad_percent", "MAD C_D [%]", "{:.1f}"),
            ("mad_raw_percent", "MAD vs raw ref [%]", "{:.1f}"),
            ("mad_lowpass_percent", "MAD of 0.5 s avg [%]", "{:.1f}"), ("noise", "noise", "{:.3f}"),
@@ -138,7 +141,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
 def write_tables(rows, refs, s6, out_dir):
     import csv
     keys = ["file", "re", "scheme", "particles", "dx", "c0", "bulk_viscosity", "shifting",
-            "shifting_form", "wall_pressure",
+            "shifting_form", "wall_pressure", "wall_clearance",
             "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "noise_fast",
             "mean_cd", "mean_cd_reference",
