@@ -38,6 +38,14 @@ FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 # relative after 200 mixer steps), and the chaotic mixing flow turned that into
 # D differing by up to 0.3 % between two runs of the same Table 1 case.  It
 # costs ~5 % of a step (0.62 -> 0.65 us per particle-step, one thread).
+# Why (the generated code, 2026-12-21, AMD EPYC with AVX2): LLVM vectorises the
+# fastmath pair loops (corrections: 326 packed to 576 scalar arithmetic
+# instructions) but not this one (33 packed, 355 scalar), whose sums must keep
+# their order.  A reduced one-field gradient + Laplacian loop ran at 4.5 ns per
+# pair with fastmath against 5.6-8.9 without (two runs, the cores shared with
+# other jobs); splitting the sums into four fixed lanes by hand did not make
+# LLVM vectorise it (9-12 ns).  Issue 12's faster step needs this pass
+# vectorised in a fixed order.
 FASTMATH_ORDERED = False
 
 
