@@ -13,7 +13,8 @@ initial lattice of the moving-square scene (dx = 1/8):
 * zero viscous acceleration gives eq. 37's values bit for bit, and the option
   off leaves the solver unchanged (the 200-step regression test);
 * a checkpoint carries the last step's nu lap u, so a resumed run continues
-  bit for bit.
+  bit for bit, and one made without the option is refused; the cell
+  re-ordering permutes it with the particles.
 """
 
 import numpy as np
@@ -55,19 +56,39 @@ def test_linear_pressure_continued_exactly_to_the_ghosts():
     np.testing.assert_allclose(p[nf:][seen], exact[seen], rtol=0, atol=1e-12)
     # eq. 37 as printed (no viscous term) misses it by O(G h)
     p37 = sim.s.p.copy()
-    schemes._boundary_pressure(ctx, p37, sim.s.rho, None)
+    schemes._boundary_pressure(ctx, p37, sim.s.rho, schemes._NO_ACCEL)
     assert np.max(np.abs(p37[nf:][seen] - exact[seen])) > 0.05 * np.hypot(*G) * sim.scene.dx
 
 
 def test_zero_viscous_acceleration_is_eq37_bit_for_bit():
-    sim = _sim()
-    _linear_balance(sim)
-    ctx = sim._context()
-    n = sim.s.x.size
-    a, b = sim.s.p.copy(), sim.s.p.copy()
-    schemes._boundary_pressure(ctx, a, sim.s.rho, (np.zeros(n), np.zeros(n)))
-    schemes._boundary_pressure(ctx, b, sim.s.rho, None)
+    on, off = _sim(), _sim(on=False)
+    for sim in (on, off):
+        _linear_balance(sim)
+    n = on.s.x.size
+    a, b = on.s.p.copy(), off.s.p.copy()
+    schemes._boundary_pressure(on._context(), a, on.s.rho, (np.zeros(n), np.zeros(n)))
+    ctx_off = off._context()
+    assert ctx_off.wall_accel is None            # the option off: eq. 37's own branch
+    schemes._boundary_pressure(ctx_off, b, off.s.rho)
     assert np.array_equal(a, b)
+
+
+def test_reordering_keeps_each_particles_viscous_acceleration():
+    """The cell re-ordering (every reorder_every steps) permutes the lagged
+    nu lap u with the particles: after it, entry i still belongs to ids[i]."""
+    sim = _sim()
+    s, nf = sim.s, sim.nf
+    rev = np.arange(nf)[::-1]                    # an order the re-ordering must undo
+    for k in ("x", "y", "u", "v", "rho", "p", "m"):
+        getattr(s, k)[:nf] = getattr(s, k)[:nf][rev]
+    sim.ids = sim.ids[rev]
+    sim.wall_accel[0][:nf] = sim.ids
+    sim.wall_accel[1][:nf] = -sim.ids
+    sim._reorder()
+    assert not np.array_equal(sim.ids, rev)      # it did permute
+    np.testing.assert_array_equal(sim.wall_accel[0][:nf], sim.ids)
+    np.testing.assert_array_equal(sim.wall_accel[1][:nf], -sim.ids)
+    assert np.all(sim.wall_accel[0][nf:] == 0.0)
 
 
 def test_surface_force_of_the_balanced_linear_pressure():
@@ -94,6 +115,12 @@ def test_checkpoint_carries_the_viscous_acceleration():
         sim.step()
     for k in ("x", "y", "u", "v", "p", "rho"):
         assert np.array_equal(getattr(a.s, k), getattr(b.s, k)), k
+
+
+def test_restore_refuses_a_checkpoint_without_it():
+    d = _sim(on=False).checkpoint()
+    with pytest.raises(ValueError, match="checkpoint has no wall_accel"):
+        _sim().restore(d)
 
 
 def test_option_must_be_a_boolean():

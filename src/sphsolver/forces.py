@@ -38,7 +38,8 @@ the element, (r_f - r_e) . n_e > -tol (tol = h / 5, as in the neighbour list).
   boundary condition (eq. 37 [SSF2014, eq. 37], ``boundaries.boundary_pressure``)
       p_e = sum_f [p_f + rho_f (g - a_e) . (r_e - r_f)] W_ef / sum_f W_ef,
   i.e. the wall pressure the fluid next to the wall is actually driven by
-  (dp/dn = rho (g - a) . n).  "linear": first-order moving-least-squares
+  (dp/dn = rho (g - a) . n; with SolverOptions.viscous_wall_pressure g - a_e
+  gains the fluid's nu lap u_f, as the solver's walls do).  "linear": first-order moving-least-squares
   extrapolation of the fluid pressure to r_e (exact for linear pressure fields;
   kept for comparison, it is noisier).
 * velocity gradient: the corrected gradient (eq. 4) [BL1999] at r_e over the visible
@@ -157,7 +158,9 @@ def _surface_values(ex, ey, enx, eny, eu, ev, egx, egy, fx, fy, fu, fv, fp, frho
                     fax, fay, h, tol, mode):
     """Per element: pressure, velocity gradient (dudx, dudy, dvdx, dvdy), #fluid seen,
     and the Shepard mean of the fluid's fd (div V).  fax, fay: the fluid's nu lap u
-    in the wall pressure (zero: eq. 37 as printed; boundaries module docstring)."""
+    in the wall pressure, or empty arrays for eq. 37 as printed (boundaries module
+    docstring)."""
+    viscous = fax.size > 0
     ne = ex.size
     nf = fx.size
     p = np.zeros(ne)
@@ -186,7 +189,10 @@ def _surface_values(ex, ey, enx, eny, eu, ev, egx, egy, fx, fy, fu, fv, fp, frho
             w = wendland_w(r, h)
             cnt[e] += 1
             sw += w
-            sp += (fp[f] + frho[f] * ((egx[e] + fax[f]) * rx + (egy[e] + fay[f]) * ry)) * w
+            if viscous:
+                sp += (fp[f] + frho[f] * ((egx[e] + fax[f]) * rx + (egy[e] + fay[f]) * ry)) * w
+            else:
+                sp += (fp[f] + frho[f] * (egx[e] * rx + egy[e] * ry)) * w
             sd += fd[f] * w
             dx_ = -rx
             dy_ = -ry
@@ -341,8 +347,9 @@ def body_force(sim, body, surface=None, pressure="shepard", elements=False,
               the run's SolverOptions.bulk_viscosity (0 for most scenes)
 
     Uses only the public state: fluid positions, velocities, pressure, density
-    and mass (sim.s, the first sim.nf entries), the scene, sim.t, sim.opt and
-    sim.velocity_divergence().
+    and mass (sim.s, the first sim.nf entries), the scene, sim.t, sim.opt,
+    sim.velocity_divergence() and sim.wall_accel (the last step's nu lap u, with
+    SolverOptions.viscous_wall_pressure).
     """
     if pressure not in PRESSURE_MODES:
         raise ValueError(f"pressure: unknown value {pressure!r}; allowed: "
@@ -369,7 +376,7 @@ def body_force(sim, body, surface=None, pressure="shepard", elements=False,
     div = sim.velocity_divergence()[idx] if bulk_viscosity > 0.0 else np.zeros(idx.size)
     # the wall pressure's viscous term, as the solver's last step had it
     fax, fay = ((a[:nf][idx] for a in sim.wall_accel) if sim.wall_accel is not None
-                else (np.zeros(idx.size), np.zeros(idx.size)))
+                else (np.empty(0), np.empty(0)))
     p, G, cnt, div_e = _surface_values(
         np.ascontiguousarray(ex), np.ascontiguousarray(ey), np.ascontiguousarray(enx),
         np.ascontiguousarray(eny), np.ascontiguousarray(eu, float) * np.ones_like(ex),
@@ -498,7 +505,8 @@ def pairwise_force(sim, body):
         F_v = -sum_f sum_b m_f m_b 2 mu / (rho_f rho_b) (r_fb . grad_f W_fb)
               / (r_fb^2 + eta^2) (u_f - u_b),     eta = 0.1 h,
     with the body's wall and ghost particles placed at sim.t and given the
-    solver's wall pressure (eq. 37), no-slip velocity (eq. 36) and the density
+    solver's wall pressure (eq. 37, with its viscous term where the run has
+    SolverOptions.viscous_wall_pressure), no-slip velocity (eq. 36) and the density
     of eq. 15.  m_b = rho0 dx^2, halved for the wall row: it sits on the
     surface, so only its inner half-cell is body (with the full mass the unit
     pressure on one face of the test square reads 1.67 instead of 1).  The gauge p0 drops out for a closed body in a uniform

@@ -435,7 +435,8 @@ def divergence(nf, start, nbr, gx, gy, V, B, u, v):
 
 # The two operators below recompute the pair geometry from the positions instead
 # of loading it from the neighbour list (issue 12: flops against memory traffic,
-# measured by benchmarks/operators.py).  Non-periodic domains only.
+# measured by benchmarks/operators.py).  Non-periodic domains only (no minimum
+# image): for the benchmark, not called by the solver.
 @nb.njit(cache=True, inline="always")
 def _pair_gradient(x, y, i, j, inv_h, w0):
     """grad_i W_ij = F(|r_ij|) r_ij from the positions, as neighbours._fill stores it."""
@@ -447,7 +448,10 @@ def _pair_gradient(x, y, i, j, inv_h, w0):
 
 @nb.njit(cache=True, parallel=True, fastmath=FASTMATH)
 def gradient_recomputed(nf, start, nbr, x, y, h, V, B, f):
-    """:func:`gradient` (eq. 4) with grad W recomputed per pair from x, y [BL1999]."""
+    """:func:`gradient` (eq. 4) with grad W recomputed per pair from x, y [BL1999].
+
+    The geometry is recomputed for every field (nfield times per pair): the
+    benchmark times one field; a fused several-field pass would share it."""
     nfield = f.shape[0]
     out = np.empty((nfield, nf, 2))
     inv_h = 1.0 / h

@@ -97,10 +97,12 @@ _NO_ACCEL = (np.empty(0), np.empty(0))
 def _boundary_pressure(ctx, p, rho, accel=None):
     """Wall and ghost pressures, dp/dn = rho (g - a) . n [SSF2014, eq. 37], [ADAMI2012],
     plus mu lap u . n with SolverOptions.viscous_wall_pressure (boundaries module
-    docstring): accel = the fluid's nu lap u (default ctx.wall_accel, the last
-    step's), None for none."""
+    docstring): accel = (ax, ay), the fluid's nu lap u; None takes ctx.wall_accel
+    (the last step's, None where the option is off: eq. 37 as printed)."""
     nl = ctx.nl
-    fax, fay = (accel if accel is not None else ctx.wall_accel) or _NO_ACCEL
+    if accel is None:
+        accel = ctx.wall_accel
+    fax, fay = _NO_ACCEL if accel is None else accel
     bc.boundary_pressure(ctx.nf, nl.start, nl.j, nl.rx, nl.ry, nl.w, ctx.bgax, ctx.bgay,
                          p, rho, ctx.p0, fax, fay)
 

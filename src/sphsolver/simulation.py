@@ -564,9 +564,15 @@ class Simulation:
         self.dt = float(d["dt"])
         self._bspeed = float(d.get("body_speed", 0.0))
         self.clearance_acted = int(d.get("clearance_acted", 0))
-        if self.wall_accel is not None and "wall_accel_x" in d:
+        if self.wall_accel is not None:
+            if "wall_accel_x" not in d:
+                raise ValueError("checkpoint has no wall_accel: made without "
+                                 "viscous_wall_pressure, which this run has")
             self.wall_accel = (np.asarray(d["wall_accel_x"], float).copy(),
                                np.asarray(d["wall_accel_y"], float).copy())
+            if self.wall_accel[0].size != s.x.size:
+                raise ValueError(f"checkpoint's wall_accel has {self.wall_accel[0].size} "
+                                 f"entries, the scene {s.x.size} particles")
         self.search.set_state(d)
         self.__dict__.pop("_grad_v", None)   # the last step's gradients: not this state's
 

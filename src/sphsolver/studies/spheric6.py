@@ -316,7 +316,7 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     params.update(scheme=scheme, t_end=float(t_end), sample_dt=float(sample_dt),
                   beta_t=float(beta_t), shifting=float(shifting), shifting_form=shifting_form,
                   fickian_a=float(fickian_a),
-                  pressure_evaluation=pressure if force == "surface" else "pairwise (eq. 37)",
+                  pressure_evaluation=pressure if force == "surface" else "pairwise",
                   force_method=f"{FORCE_METHODS[force]}, mean over each sampling interval",
                   reynolds_number=float(re))
     params.update(solver_options)
