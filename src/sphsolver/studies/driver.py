@@ -27,12 +27,13 @@ import os
 import signal
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
 from .. import io
 from ..errors import ResumeMismatch, RunInterrupted
+from ..options import SolverOptions
 
 log = logging.getLogger("sphsolver")
 
@@ -148,7 +149,8 @@ class Run:
 
     def _restore(self):
         d = io.load_npz(self.checkpoint)
-        stored = json.loads(str(d["params_json"])) if "params_json" in d else {}
+        stored = with_later_options(json.loads(str(d["params_json"]))
+                                    if "params_json" in d else {})
         differ = differences(stored, json.loads(params_json(self.params)))
         if differ:
             raise ResumeMismatch(f"--resume: checkpoint {self.checkpoint} was made with other "
@@ -198,6 +200,16 @@ def checkpoint_path(output):
 def params_json(params):
     """Parameters as JSON text (numpy scalars as numbers): stored in checkpoints."""
     return json.dumps(params, sort_keys=True, default=lambda v: v.item())
+
+
+def with_later_options(stored):
+    """Stored parameters with each solver option added since the checkpoint was made
+    (an ``option_*`` key it lacks) at its default: the value that run used."""
+    if not any(k.startswith("option_") for k in stored):
+        return stored
+    defaults = json.loads(params_json({f"option_{k}": v for k, v in
+                                       asdict(SolverOptions()).items()}))
+    return {**defaults, **stored}
 
 
 def differences(stored, params):
