@@ -187,11 +187,13 @@ def test_case_file_reads_like_a_data_sheet(coarse_case):
 def test_checkpoint_without_a_later_option_takes_its_default():
     """A checkpoint made before a solver option existed resumes a run with that option
     at its default (the old code's behaviour), and refuses one that sets it."""
+    import dataclasses
+    import json
+
     from sphsolver.options import SolverOptions
     from sphsolver.studies.driver import differences, params_json, with_later_options
-    import json
-    now = json.loads(params_json({f"option_{k}": v for k, v in
-                                  __import__("dataclasses").asdict(SolverOptions()).items()} | {"re": 0.01}))
+    options = dataclasses.asdict(SolverOptions())
+    now = json.loads(params_json({f"option_{k}": v for k, v in options.items()} | {"re": 0.01}))
     old = {k: v for k, v in now.items() if k != "option_viscous_wall_pressure"}
     assert differences(with_later_options(old), now) == ""
     changed = dict(now, option_viscous_wall_pressure=True)

@@ -288,9 +288,9 @@ def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho
     if not 1 <= f.shape[0] <= MAX_FUSED or fc.shape[0] > 1:
         raise ValueError(f"gradient_laplacian: 1-{MAX_FUSED} fields and at most one "
                          f"conservative field, got {f.shape[0]} and {fc.shape[0]}")
-    grad = np.zeros((f.shape[0], nf, 2))
-    lap = np.zeros((f.shape[0], nf))
-    lapc = np.zeros((fc.shape[0], nf))
+    grad = np.empty((f.shape[0], nf, 2))    # every entry is written
+    lap = np.empty((f.shape[0], nf))
+    lapc = np.empty((fc.shape[0], nf))
     store = (coefficients, weights, row_bounds)
     if all(x is None for x in store):
         a, wt, rows = np.empty(0), np.empty(0), np.empty(0)

@@ -150,6 +150,18 @@ def _crossed_wall(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, near, limit):
 
 
 @nb.njit(cache=True)
+def _max_speed(n, u, v):
+    """max_i |(u_i, v_i)| over the first n entries (0 for none; NaN if any is NaN,
+    as numpy's max): exact in any order."""
+    s2 = 0.0
+    for i in range(n):
+        q = u[i] * u[i] + v[i] * v[i]
+        if q > s2 or q != q:
+            s2 = q
+    return math.sqrt(s2)
+
+
+@nb.njit(cache=True)
 def _fluid_volume(nf, m, rho):
     vol = 0.0
     for i in range(nf):
@@ -239,10 +251,7 @@ class Simulation:
             if k in self._fixed and self._placed:  # walls at rest: already in place
                 off += n
                 continue
-            part = out[:, off:off + n]
-            part[:6] = body.motion.apply(t, xr, yr)
-            part[6:8] = body.motion.rotate_vectors(t, nxr, nyr)
-            part[8] = body.motion.state(t)[7]
+            body.motion.place(t, xr, yr, nxr, nyr, out[:, off:off + n])
             off += n
         self._placed = True
         self.s.x[nf:] = out[0]
@@ -255,7 +264,7 @@ class Simulation:
         dt <= beta_t BULK_LIMIT dx^2 / (zeta / rho0) with a bulk viscosity."""
         sc = self.scene
         d = sc.dx
-        vmax = math.sqrt(float(np.max(self.s.u[:self.nf] ** 2 + self.s.v[:self.nf] ** 2)))
+        vmax = _max_speed(self.nf, self.s.u, self.s.v)
         if self.nb:
             vmax = max(vmax, self._body_speed())
         lim = [d / (sc.c0 + vmax)]
@@ -306,7 +315,7 @@ class Simulation:
         s, nf = self.s, self.nf
         bu, bv, gax, gay, bnx, bny, bom = self._place_bodies(self.t)
         if bu.size:
-            self._bspeed = float(np.sqrt(np.max(bu * bu + bv * bv)))
+            self._bspeed = _max_speed(bu.size, bu, bv)
         self._bn = (bnx, bny)
         nl = self.search.update(s.x, s.y, bnx, bny, self.bdepth)
         self._nl = nl
@@ -349,7 +358,9 @@ class Simulation:
         ctx = self._context()
         if dt is None:
             dt = self.stable_dt()
-            ctx = replace(ctx, **self._viscous_context())   # auto may switch with this dt
+            mode = self._viscous_context()   # auto may switch with this dt
+            if any(getattr(ctx, k) != v for k, v in mode.items()):
+                ctx = replace(ctx, **mode)
         # the concentration's gradient and Laplacian (eq. 27), or its
         # conservative Laplacian, ride along in the scheme's operator pass
         has_C = s.C is not None
