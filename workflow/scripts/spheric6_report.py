@@ -87,6 +87,16 @@ def _short_status(status):
     return str(status)
 
 
+def _shifting_label(attrs):
+    """'paper', or 'fickian (A 2)' with the fickian form's coefficient."""
+    form = shifting_form_of(attrs)
+    if form == "fickian":
+        a = attrs.get("option_fickian_a", attrs.get("fickian_a"))
+        if a is not None:
+            return f"fickian (A {float(a):g})"
+    return form
+
+
 def table_rows(runs, refs, s6):
     rows = []
     for path, ds in runs:
@@ -94,7 +104,8 @@ def table_rows(runs, refs, s6):
         row = dict(file=path.name, re=float(a["re"]), scheme=a["scheme"],
                    particles=int(a["n_fluid"]), dx=float(a["dx"]), c0=float(a["c0"]),
                    shifting=float(a.get("shifting", float("nan"))),
-                   shifting_form=shifting_form_of(ds.attrs),
+                   shifting_form=_shifting_label(a),
+                   beta_t=float(a.get("option_beta_t", a.get("beta_t", float("nan")))),
                    watchdog=float(a.get("option_max_density_error", 0.05)),
                    bulk_viscosity=float(a.get("option_bulk_viscosity", 0.0)),
                    wall_pressure=_wall_pressure(a),
@@ -119,7 +130,8 @@ def table_rows(runs, refs, s6):
 
 
 COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "particles", "{:d}"),
-           ("c0", "c0", "{:g}"), ("bulk_viscosity", "zeta/rho0", "{:g}"),
+           ("c0", "c0", "{:g}"), ("beta_t", "beta_t", "{:g}"),
+           ("bulk_viscosity", "zeta/rho0", "{:g}"),
            ("watchdog", "watchdog", "{:g}"),
            ("shifting_form", "shifting", "{}"), ("wall_pressure", "wall pressure", "{}"),
            ("wall_clearance", "wall clearance [dx]", "{:g}"),
@@ -132,6 +144,8 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
            ("noise_no_bulk", "noise without bulk stress", "{:.3f}"),
            ("noise_fast_no_bulk", "fast noise without bulk stress", "{:.3f}"),
            ("mean_cd_no_bulk", "mean C_D without bulk stress", "{:.3f}"),
+           ("mean_cd_pressure", "mean C_D,p", "{:.3f}"),
+           ("mean_cd_pressure_reference", "ref C_D,p", "{:.3f}"),
            ("mean_cd_viscous", "mean C_D,v", "{:.3f}"),
            ("mean_cd_viscous_reference", "ref C_D,v", "{:.3f}"),
            ("wall_time_s", "wall time [s]", "{:.0f}"), ("steps", "steps", "{:d}"),
@@ -140,11 +154,12 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
 
 def write_tables(rows, refs, s6, out_dir):
     import csv
-    keys = ["file", "re", "scheme", "particles", "dx", "c0", "bulk_viscosity", "shifting",
+    keys = ["file", "re", "scheme", "particles", "dx", "c0", "beta_t", "bulk_viscosity", "shifting",
             "shifting_form", "wall_pressure", "wall_clearance",
             "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "noise_fast",
             "mean_cd", "mean_cd_reference",
+            "mean_cd_pressure", "mean_cd_pressure_reference",
             "mean_cd_viscous", "mean_cd_viscous_reference", "mad_no_bulk_percent",
             "noise_no_bulk", "noise_fast_no_bulk", "mean_cd_no_bulk", "wall_time_s", "steps", "t_final",
             "status"]

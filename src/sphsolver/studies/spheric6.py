@@ -169,9 +169,10 @@ def metrics(ds, ref, window=WINDOW):
                mean_cd_reference=float(np.mean(ref["cd"][(ref["t"] >= window[0])
                                                          & (ref["t"] <= window[1])])))
     wv = (ref["t"] >= window[0]) & (ref["t"] <= window[1])
-    sim_v = np.interp(ref["t"][wv], t, ds["cd_viscous"].values)
-    out["mean_cd_viscous"] = float(np.mean(sim_v))
-    out["mean_cd_viscous_reference"] = float(np.mean(ref["cd_viscous"][wv]))
+    for part in ("viscous", "pressure"):   # each part's mean on the reference's times
+        sim_part = np.interp(ref["t"][wv], t, ds[f"cd_{part}"].values)
+        out[f"mean_cd_{part}"] = float(np.mean(sim_part))
+        out[f"mean_cd_{part}_reference"] = float(np.mean(ref[f"cd_{part}"][wv]))
     if "cd_bulk" in ds and np.any(ds["cd_bulk"].values != 0.0):
         # the same run's drag without the bulk stress zeta (div V) I, an acoustic
         # damper that vanishes with div V in the incompressible limit: the drag of
