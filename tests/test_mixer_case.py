@@ -184,18 +184,24 @@ def test_case_file_reads_like_a_data_sheet(coarse_case):
         assert entry in units
 
 
-def test_checkpoint_without_a_later_option_takes_its_default():
+def test_checkpoint_without_a_later_option_takes_its_earlier_value():
     """A checkpoint made before a solver option existed resumes a run with that option
-    at its default (the old code's behaviour), and refuses one that sets it."""
+    at the value the code had then, refuses one that sets it otherwise, and keeps
+    every option it does record."""
     import dataclasses
     import json
 
     from sphsolver.options import SolverOptions
     from sphsolver.studies.driver import differences, params_json, with_later_options
-    options = dataclasses.asdict(SolverOptions())
+    options = dataclasses.asdict(SolverOptions(beta_t=0.125))
     now = json.loads(params_json({f"option_{k}": v for k, v in options.items()} | {"re": 0.01}))
     old = {k: v for k, v in now.items() if k != "option_viscous_wall_pressure"}
     assert differences(with_later_options(old), now) == ""
     changed = dict(now, option_viscous_wall_pressure=True)
     assert "option_viscous_wall_pressure" in differences(with_later_options(old), changed)
+    # recorded values win over the earlier ones
+    assert differences(with_later_options(old), dict(now, option_beta_t=0.25)) != ""
+    # before the conditioning bound there was none: today's default 5 does not match
+    no_bound = {k: v for k, v in now.items() if k != "option_condition_limit"}
+    assert "option_condition_limit" in differences(with_later_options(no_bound), now)
     assert with_later_options({"re": 0.01}) == {"re": 0.01}  # not a solver run: as stored

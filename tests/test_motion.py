@@ -26,6 +26,7 @@ def test_place_is_apply_and_rotate_vectors_bit_for_bit(motion, t):
     want = (*motion.apply(t, XR, YR), *motion.rotate_vectors(t, NXR, NYR))
     for row, ref in zip(out[:8], want):
         np.testing.assert_array_equal(row, ref)
+        assert np.array_equal(np.signbit(row), np.signbit(ref))   # signed zeros too
     assert np.all(out[8] == motion.state(t)[7])
 
 

@@ -89,6 +89,11 @@ class Fixed(Motion):
         z = np.zeros_like(xr)
         return xr.copy(), yr.copy(), z, z.copy(), z.copy(), z.copy()
 
+    def place(self, t, xr, yr, nxr, nyr, out):
+        out[0], out[1], out[6], out[7] = xr, yr, nxr, nyr
+        out[2:6] = 0.0
+        out[8] = 0.0
+
 
 @dataclass
 class Rotation(Motion):

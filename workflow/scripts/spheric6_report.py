@@ -60,7 +60,9 @@ def run_label(ds):
     a = ds.attrs
     zeta = float(a.get("option_bulk_viscosity", 0.0))
     return (f"{a['scheme']}, {int(a['n_fluid'])} particles, c0 = {a['c0']:g}, "
-            f"{shifting_form_of(ds.attrs)} shifting" + (f", zeta/rho0 = {zeta:g}" if zeta else "")
+            f"{_shifting_label(a)} shifting" + (f", zeta/rho0 = {zeta:g}" if zeta else "")
+            + (f", beta_t = {float(a['option_beta_t']):g}"
+               if float(a.get("option_beta_t", 0.25)) != 0.25 else "")
             + (", viscous wall pressure" if _viscous_wall_pressure(a) else "")
             + (f", {a['pressure_evaluation']} surface pressure"
                if a.get("pressure_evaluation", "shepard") != "shepard" else ""))
@@ -123,7 +125,8 @@ def table_rows(runs, refs, s6):
                 row.update(s6.metrics(ds, ref, win))
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
         rows.append(row)
-    rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["bulk_viscosity"],
+    rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["beta_t"],
+                             r["bulk_viscosity"],
                              r["watchdog"], r["shifting_form"], r["wall_pressure"],
                              r["wall_clearance"]))
     return rows
@@ -207,7 +210,11 @@ def plot_cd(runs, refs, s6, out_dir):
                     and d.attrs["scheme"] == scheme]
             if not cand:
                 continue
-            best = max(cand, key=lambda pd: (pd[1].attrs["n_fluid"], pd[1]["time"].values[-1]))
+            # the finest run that got furthest; among equals the shortest file name
+            # (a folder's base run: its variants add a suffix)
+            best = max(cand, key=lambda pd: (pd[1].attrs["n_fluid"],
+                                             round(float(pd[1]["time"].values[-1]), 3),
+                                             -len(pd[0].name), pd[0].name))
             d = best[1]
             ax.plot(d["time"], d["cd"], "-", color=COLOURS[scheme], lw=0.7,
                     label=run_label(d))

@@ -23,17 +23,17 @@ attributes; ``io.global_attrs`` adds version, git commit and parameters).
 import contextlib
 import json
 import logging
+import math
 import os
 import signal
 import threading
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import io
 from ..errors import ResumeMismatch, RunInterrupted
-from ..options import SolverOptions
 
 log = logging.getLogger("sphsolver")
 
@@ -202,14 +202,22 @@ def params_json(params):
     return json.dumps(params, sort_keys=True, default=lambda v: v.item())
 
 
+# Solver options added since result files began to record every option (option_*),
+# at the value the code had before each existed (not always today's default: the
+# conditioning bound came in at 5, before it there was none): a checkpoint that
+# lacks one ran with that value.
+BEFORE_THEY_EXISTED = {"viscous_wall_pressure": False, "condition_limit": math.inf,
+                       "wall_clearance": 0.0, "density_diffusion": 0.0,
+                       "bulk_viscosity": 0.0, "viscous": "explicit"}
+
+
 def with_later_options(stored):
-    """Stored parameters with each solver option added since the checkpoint was made
-    (an ``option_*`` key it lacks) at its default: the value that run used."""
+    """Stored parameters with each option of BEFORE_THEY_EXISTED that a solver run's
+    checkpoint lacks, at the value it ran with."""
     if not any(k.startswith("option_") for k in stored):
         return stored
-    defaults = json.loads(params_json({f"option_{k}": v for k, v in
-                                       asdict(SolverOptions()).items()}))
-    return {**defaults, **stored}
+    before = json.loads(params_json({f"option_{k}": v for k, v in BEFORE_THEY_EXISTED.items()}))
+    return {**before, **stored}
 
 
 def differences(stored, params):
