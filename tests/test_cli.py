@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from sphsolver import errors
@@ -227,3 +228,43 @@ def test_python_m_sphsolver_lists_version_and_scenes():
     assert f"sphsolver {__version__}" in r.stdout
     for name in SCENES:
         assert f"  {name} " in r.stdout
+
+
+THREADS_AFTER_IMPORT = """
+import os, numba
+from sphsolver.cli import use_threads
+
+@numba.njit(parallel=True)
+def launch(a):
+    for i in numba.prange(a.size):
+        a[i] += 1.0
+
+launch(__import__("numpy").zeros(8))   # the pool runs (as when a cached kernel launches it)
+before = os.environ.get("NUMBA_NUM_THREADS")
+use_threads(1)
+assert os.environ.get("NUMBA_NUM_THREADS") == before, "the variable changed after import"
+
+@numba.njit
+def later(x):                           # a compile after the launch: a cache miss
+    return x + 1
+
+assert later(1) == 2 and numba.get_num_threads() == 1
+print("ok")
+"""
+
+
+def test_threads_set_after_numba_is_imported_survive_a_later_compile():
+    """--threads after numba's import: set_num_threads, never NUMBA_NUM_THREADS, which
+    Numba re-reads at each compile and refuses once its pool runs (a run with one
+    function missing from the cache used to stop at that function's compile)."""
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_NUM_THREADS"}
+    out = subprocess.run([sys.executable, "-c", THREADS_AFTER_IMPORT], env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and "ok" in out.stdout, out.stderr[-2000:]
+
+
+def test_threads_beyond_the_pool_are_refused():
+    import numba
+    from sphsolver.cli import use_threads
+    with pytest.raises(errors.UserError, match="--threads"):
+        use_threads(numba.config.NUMBA_NUM_THREADS + 1)

@@ -36,6 +36,27 @@ def _one_line(text):
     return "; ".join(line.strip() for line in str(text).splitlines() if line.strip())
 
 
+def use_threads(n):
+    """Run Numba on n threads from here on.
+
+    Before numba is imported, NUMBA_NUM_THREADS sizes its pool.  After it, the
+    variable must not change: the pool was launched at the size Numba read, and
+    every later compile re-reads the variable and refuses a different value
+    ("Cannot set NUMBA_NUM_THREADS ... once the threads have been launched"),
+    so a run whose cache misses one function stopped there.  Then only
+    numba.set_num_threads, up to the pool's size.
+    """
+    n = int(n)
+    if "numba" not in sys.modules:
+        os.environ["NUMBA_NUM_THREADS"] = str(n)
+        return
+    import numba
+    pool = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= n <= pool:
+        raise UserError(f"--threads: {n} is not in 1..{pool} (the threads Numba has here)")
+    numba.set_num_threads(n)
+
+
 def guard(main, argv=None, prog=None):
     """Run ``main(argv)`` and turn the errors a user can cause into one line and an exit code.
 
@@ -282,8 +303,7 @@ def _run(argv, prog):
     # The solver reports progress through `logging`; send it to stderr (the job log).
     logging.basicConfig(level=logging.INFO,
                         format="%(asctime)s %(name)s %(levelname)s: %(message)s")
-    # Numba reads its thread count when it is first imported.
-    os.environ["NUMBA_NUM_THREADS"] = str(args.threads)
+    use_threads(args.threads)
     from .studies.mixer import run_case
     # Paths as plain strings: they end up in NetCDF attributes.
     kwargs = {k: str(v) if isinstance(v, Path) else v for k, v in vars(args).items()

@@ -154,7 +154,7 @@ def _run(argv):
     if problems:
         raise errors.UserError("; ".join(problems))
     cli.writable_folder(args.output, "--output")
-    os.environ["NUMBA_NUM_THREADS"] = str(args.threads)  # read when numba is first imported
+    cli.use_threads(args.threads)
     from sphsolver.studies import spheric6 as s6
 
     print(f"SPHERIC test 6: Re = {args.re:g}, scheme {args.scheme}, ~{args.particles} particles, "
