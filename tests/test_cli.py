@@ -232,7 +232,7 @@ def test_python_m_sphsolver_lists_version_and_scenes():
 
 THREADS_AFTER_IMPORT = """
 import os, numba
-from sphsolver.cli import use_threads
+from sphsolver.threads import use_threads
 
 @numba.njit(parallel=True)
 def launch(a):
@@ -265,6 +265,6 @@ def test_threads_set_after_numba_is_imported_survive_a_later_compile():
 
 def test_threads_beyond_the_pool_are_refused():
     import numba
-    from sphsolver.cli import use_threads
+    from sphsolver.threads import use_threads
     with pytest.raises(errors.UserError, match="--threads"):
         use_threads(numba.config.NUMBA_NUM_THREADS + 1)

@@ -223,3 +223,28 @@ def wall_clearance(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, ub, vb, u, v, dt
             dy[f] = (floor - step) * bny[b]
             acted += 1
     return dx, dy, acted
+
+
+@nb.njit(cache=True)
+def rigid_pose(cx, cy, vx, vy, ax, ay, c, s, om, al, c0x, c0y, xr, yr, nxr, nyr, out):
+    """Boundary particles of a rigid body in its pose (sphsolver.motion's module
+    docstring): reference points (xr, yr) about the reference centre (c0x, c0y)
+    and normals (nxr, nyr), for a body at centre (cx, cy), velocity (vx, vy),
+    acceleration (ax, ay), angle with cosine c and sine s, omega om and alpha al,
+    into the rows x, y, u, v, ax, ay, nx, ny, omega of out: the operations of
+    Motion.apply and Motion.rotate_vectors in the same order, so bit for bit
+    their values, in one pass."""
+    for k in range(xr.size):
+        dx0 = xr[k] - c0x
+        dy0 = yr[k] - c0y
+        rx = c * dx0 - s * dy0
+        ry = s * dx0 + c * dy0
+        out[0, k] = cx + rx
+        out[1, k] = cy + ry
+        out[2, k] = vx - om * ry
+        out[3, k] = vy + om * rx
+        out[4, k] = ax - al * ry - om * om * rx
+        out[5, k] = ay + al * rx - om * om * ry
+        out[6, k] = c * nxr[k] - s * nyr[k]
+        out[7, k] = s * nxr[k] + c * nyr[k]
+        out[8, k] = om

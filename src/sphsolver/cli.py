@@ -21,6 +21,7 @@ from pathlib import Path
 
 from . import sweep
 from .errors import EXIT_DIVERGED, EXIT_INTERRUPTED, EXIT_OK, UserError
+from .threads import use_threads  # noqa: F401  (the scripts call cli.use_threads)
 from .options import check_overrides, parse_overrides
 from .studies.mixer import DEFAULTS
 
@@ -34,27 +35,6 @@ class OneLineParser(argparse.ArgumentParser):
 
 def _one_line(text):
     return "; ".join(line.strip() for line in str(text).splitlines() if line.strip())
-
-
-def use_threads(n):
-    """Run Numba on n threads from here on.
-
-    Before numba is imported, NUMBA_NUM_THREADS sizes its pool.  After it, the
-    variable must not change: the pool was launched at the size Numba read, and
-    every later compile re-reads the variable and refuses a different value
-    ("Cannot set NUMBA_NUM_THREADS ... once the threads have been launched"),
-    so a run whose cache misses one function stopped there.  Then only
-    numba.set_num_threads, up to the pool's size.
-    """
-    n = int(n)
-    if "numba" not in sys.modules:
-        os.environ["NUMBA_NUM_THREADS"] = str(n)
-        return
-    import numba
-    pool = numba.config.NUMBA_NUM_THREADS
-    if not 1 <= n <= pool:
-        raise UserError(f"--threads: {n} is not in 1..{pool} (the threads Numba has here)")
-    numba.set_num_threads(n)
 
 
 def guard(main, argv=None, prog=None):

@@ -14,29 +14,9 @@ so that ghost particles carry the rigid-body velocity at their own position.
 import abc
 from dataclasses import dataclass, field
 
-import numba as nb
 import numpy as np
 
-
-@nb.njit(cache=True)
-def _place(cx, cy, vx, vy, ax, ay, c, s, om, al, c0x, c0y, xr, yr, nxr, nyr, out):
-    """The rigid motion above for reference points and normals, into rows of out:
-    x, y, u, v, ax, ay, nx, ny, omega (the same operations as Motion.apply and
-    rotate_vectors, in one pass: bit for bit their values)."""
-    for k in range(xr.size):
-        dx0 = xr[k] - c0x
-        dy0 = yr[k] - c0y
-        rx = c * dx0 - s * dy0
-        ry = s * dx0 + c * dy0
-        out[0, k] = cx + rx
-        out[1, k] = cy + ry
-        out[2, k] = vx - om * ry
-        out[3, k] = vy + om * rx
-        out[4, k] = ax - al * ry - om * om * rx
-        out[5, k] = ay + al * rx - om * om * ry
-        out[6, k] = c * nxr[k] - s * nyr[k]
-        out[7, k] = s * nxr[k] + c * nyr[k]
-        out[8, k] = om
+from .boundaries import rigid_pose
 
 
 class Motion(abc.ABC):
@@ -68,7 +48,7 @@ class Motion(abc.ABC):
         """Positions, velocities, accelerations, rotated normals and omega of
         reference points at time t into out (9, n): what the solver needs each step."""
         cx, cy, vx, vy, ax, ay, th, om, al = self.state(t)
-        _place(float(cx), float(cy), float(vx), float(vy), float(ax), float(ay),
+        rigid_pose(float(cx), float(cy), float(vx), float(vy), float(ax), float(ay),
                float(np.cos(th)), float(np.sin(th)), float(om), float(al),
                float(self.centre0[0]), float(self.centre0[1]), xr, yr, nxr, nyr, out)
 

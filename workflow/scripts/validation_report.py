@@ -334,10 +334,21 @@ def write(rows, outdir, argv, previous=None):
     (outdir / "analytical.md").write_text("\n".join(lines) + "\n")
 
 
+def _use_threads(n):
+    try:
+        from sphsolver.threads import use_threads   # imports no Numba
+    except ModuleNotFoundError as err:   # a checkout without `pip install`
+        if err.name != "sphsolver":
+            raise
+        sys.path.insert(0, str(ROOT / "src"))
+        from sphsolver.threads import use_threads
+    use_threads(n)
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
-    os.environ["NUMBA_NUM_THREADS"] = str(args.threads)  # read when numba is imported
+    _use_threads(args.threads)
     rows = run(args)
     old = args.output_dir / "analytical.json"
     previous = None
