@@ -13,7 +13,6 @@ interrupted; ``--debug`` shows the traceback as well.
 import argparse
 import logging
 import math
-import os
 import sys
 import tempfile
 import traceback
@@ -21,8 +20,8 @@ from pathlib import Path
 
 from . import sweep
 from .errors import EXIT_DIVERGED, EXIT_INTERRUPTED, EXIT_OK, UserError
-from .threads import use_threads  # noqa: F401  (the scripts call cli.use_threads)
 from .options import check_overrides, parse_overrides
+from .threads import use_threads  # noqa: F401  (the scripts call cli.use_threads)
 from .studies.mixer import DEFAULTS
 
 # --------------------------------------------------------------------------- errors

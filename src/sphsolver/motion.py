@@ -49,8 +49,8 @@ class Motion(abc.ABC):
         reference points at time t into out (9, n): what the solver needs each step."""
         cx, cy, vx, vy, ax, ay, th, om, al = self.state(t)
         rigid_pose(float(cx), float(cy), float(vx), float(vy), float(ax), float(ay),
-               float(np.cos(th)), float(np.sin(th)), float(om), float(al),
-               float(self.centre0[0]), float(self.centre0[1]), xr, yr, nxr, nyr, out)
+                   float(np.cos(th)), float(np.sin(th)), float(om), float(al),
+                   float(self.centre0[0]), float(self.centre0[1]), xr, yr, nxr, nyr, out)
 
     def rotate_vectors(self, t, nx, ny):
         th = self.state(t)[6]

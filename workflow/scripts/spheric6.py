@@ -34,7 +34,6 @@ NUMBA_NUM_THREADS=1, logs in logs/spheric6_*.log), then
 
 import argparse
 import math
-import os
 import sys
 from pathlib import Path
 
