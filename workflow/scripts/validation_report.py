@@ -154,15 +154,16 @@ CASES = {
 }
 
 
-def _import_validation():
+def _sphsolver(module):
+    """sphsolver.<module>, from the installed package or else this checkout's src/."""
+    import importlib
     try:
-        from sphsolver.studies import validation
-    except ModuleNotFoundError as err:
+        return importlib.import_module(f"sphsolver.{module}")
+    except ModuleNotFoundError as err:   # a checkout without `pip install`
         if err.name != "sphsolver":
             raise
         sys.path.insert(0, str(ROOT / "src"))
-        from sphsolver.studies import validation
-    return validation
+        return importlib.import_module(f"sphsolver.{module}")
 
 
 def parse_args(argv=None):
@@ -209,7 +210,7 @@ def _fmt(v, fmt):
 
 
 def run(args):
-    val = _import_validation()
+    val = _sphsolver("studies.validation")
     rows = []
     for name in args.cases or list(CASES):
         c = CASES[name]
@@ -334,21 +335,10 @@ def write(rows, outdir, argv, previous=None):
     (outdir / "analytical.md").write_text("\n".join(lines) + "\n")
 
 
-def _use_threads(n):
-    try:
-        from sphsolver.threads import use_threads   # imports no Numba
-    except ModuleNotFoundError as err:   # a checkout without `pip install`
-        if err.name != "sphsolver":
-            raise
-        sys.path.insert(0, str(ROOT / "src"))
-        from sphsolver.threads import use_threads
-    use_threads(n)
-
-
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
-    _use_threads(args.threads)
+    _sphsolver("threads").use_threads(args.threads)   # imports no Numba
     rows = run(args)
     old = args.output_dir / "analytical.json"
     previous = None
