@@ -31,9 +31,9 @@ sys.path.insert(0, str(ROOT / "src"))
 def measure(particles, re, viscous_mode, steps, repeats):
     import numpy as np
 
-    from sphsolver import viscous
+    from sphsolver.numerics import viscous
     from sphsolver.scenes.mixer import build_mixer
-    from sphsolver.simulation import Simulation, SolverOptions
+    from sphsolver.numerics.simulation import Simulation, SolverOptions
     scene = build_mixer("circular", "co", re=re, particles=particles, spin_up_rev=0.25)
     sim = Simulation(scene, SolverOptions(beta_t=0.4, viscous=viscous_mode,
                                           conservative_diffusion=True, max_density_error=0.1))

@@ -53,10 +53,10 @@ try:
 except ImportError:  # run from a checkout without installation
     sys.path.insert(0, str(ROOT / "src"))
 import sphsolver  # noqa: E402
-from sphsolver import neighbours  # noqa: E402
-from sphsolver import operators as op  # noqa: E402
-from sphsolver import shifting  # noqa: E402
-from sphsolver.kernel import wendland_w  # noqa: E402
+from sphsolver.numerics import neighbours  # noqa: E402
+from sphsolver.numerics import operators as op  # noqa: E402
+from sphsolver.numerics import shifting  # noqa: E402
+from sphsolver.numerics.kernel import wendland_w  # noqa: E402
 
 TARGET_US = 0.4
 TARGET_N = 6200

@@ -1,4 +1,4 @@
-"""Cost of the shifting forms in a whole mixer step (sphsolver.shifting).
+"""Cost of the shifting forms in a whole mixer step (sphsolver.numerics.shifting).
 
 The circular co-rotating mixer at 6,200 particles (re-coupled, concentration,
 the mixer study's options), one thread: after 60 warm-up steps, 7 blocks of
@@ -16,9 +16,9 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from sphsolver.options import SolverOptions
+from sphsolver.numerics.options import SolverOptions
 from sphsolver.scenes.mixer import build_mixer
-from sphsolver.simulation import Simulation
+from sphsolver.numerics.simulation import Simulation
 from sphsolver.studies.mixer import DEFAULTS
 
 ROOT = Path(__file__).resolve().parents[1]

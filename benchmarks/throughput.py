@@ -42,7 +42,7 @@ def measure(particles, scheme, threads, steps, repeats, start_at=None):
     import numpy as np
 
     from sphsolver.scenes.mixer import build_mixer
-    from sphsolver.simulation import Simulation, SolverOptions
+    from sphsolver.numerics.simulation import Simulation, SolverOptions
     numba.set_num_threads(threads)
     scene = build_mixer("circular", "co", re=3.94, particles=particles, spin_up_rev=0.0)
     sim = Simulation(scene, SolverOptions(scheme=scheme, max_density_error=0.5))

@@ -58,9 +58,9 @@ def main(argv=None):
     a = ap.parse_args(argv)
     import numba
     numba.set_num_threads(1)
-    from sphsolver import forces
+    from sphsolver.numerics import forces
     from sphsolver.scenes.moving_square import moving_square, square_vertices
-    from sphsolver.simulation import Simulation, SolverOptions
+    from sphsolver.numerics.simulation import Simulation, SolverOptions
     from sphsolver.studies.spheric6 import SOLVER
     base = dict(beta_t=SOLVER["beta_t"], shifting=SOLVER["shifting"],
                 shifting_form=SOLVER["shifting_form"], fickian_a=SOLVER["fickian_a"],

@@ -8,7 +8,7 @@
 #       --out-md results/sensitivity/sensitivity.md --out-png results/sensitivity/changes.png
 # Each block changes one axis; the others stay at the study's defaults, so a
 # case name carries every axis that varies (circular-co-re3.94-sc1000-hs0.9-hv-...).
-# The sound speed follows the physics (sphsolver.soundspeed): a choice that
+# The sound speed follows the physics (sphsolver.numerics.soundspeed): a choice that
 # narrows a gap (hubs 0.9 L apart, the Cassini outline) also raises c0 at the
 # same density variation; numerics.py reports the Mach number that ran.
 sweep:

@@ -21,10 +21,10 @@ MIXERS = (("twin", "co"), ("circular", "counter"))
 
 def runs():
     """Dict of arrays: each run's fluid fields and time after STEPS steps."""
-    from sphsolver.analytical import mixing_index
+    from sphsolver.numerics.analytical import mixing_index
     from sphsolver.scenes.mixer import build_mixer
     from sphsolver.scenes.moving_square import moving_square
-    from sphsolver.simulation import Simulation, SolverOptions
+    from sphsolver.numerics.simulation import Simulation, SolverOptions
 
     out = {}
     for geom, rot in MIXERS:

@@ -11,9 +11,10 @@ from pathlib import Path
 
 import yaml
 
-from sphsolver import cli, sweep
-from sphsolver.options import SCHEMES, TRANSPORTS, SolverOptions
-from sphsolver.scene import H_OVER_DX
+from sphsolver import cli
+from sphsolver.studies import sweep
+from sphsolver.numerics.options import SCHEMES, TRANSPORTS, SolverOptions
+from sphsolver.scenes.scene import H_OVER_DX
 from sphsolver.studies import mixer
 from sphsolver.studies.mixer import DEFAULTS
 
@@ -90,7 +91,7 @@ def test_the_default_blade_phases_are_the_geometry_defaults():
 
 
 def test_scheme_names_come_from_one_registry():
-    from sphsolver import schemes
+    from sphsolver.numerics import schemes
     assert list(schemes.SCHEMES) == list(SCHEMES)
     scheme_axis = next(a for a in sweep.load_axes() if a.name == "scheme")
     assert list(scheme_axis.allowed) == list(SCHEMES)
@@ -105,7 +106,7 @@ def test_scheme_names_come_from_one_registry():
 def test_one_place_for_the_support_radius():
     hits = [str(p.relative_to(ROOT)) for p in (ROOT / "src").rglob("*.py")
             if re.search(r"^H_OVER_DX\s*=", p.read_text(), re.M)]
-    assert hits == ["src/sphsolver/scene.py"] and H_OVER_DX == 2.5
+    assert hits == ["src/sphsolver/scenes/scene.py"] and H_OVER_DX == 2.5
 
 
 def test_readme_states_the_defaults():

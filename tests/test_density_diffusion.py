@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from sphsolver import neighbours
-from sphsolver import operators as op
-from sphsolver.scene import H_OVER_DX
-from sphsolver.simulation import SolverOptions
+from sphsolver.numerics import neighbours
+from sphsolver.numerics import operators as op
+from sphsolver.scenes.scene import H_OVER_DX
+from sphsolver.numerics.simulation import SolverOptions
 
 
 def _cloud(n=24, jitter=0.15, seed=1):

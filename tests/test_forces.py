@@ -1,4 +1,4 @@
-"""Body force from the surface stress (sphsolver.forces, paper eqs. 39-41).
+"""Body force from the surface stress (sphsolver.numerics.forces, paper eqs. 39-41).
 
 Exactness on fields the discretisation must reproduce (on the initial lattice
 of the moving-square scene, dx = 1/8):
@@ -21,11 +21,11 @@ of the moving-square scene, dx = 1/8):
 import numpy as np
 import pytest
 
-from sphsolver import forces
-from sphsolver.kernel import wendland_w
-from sphsolver.motion import Translation
+from sphsolver.numerics import forces
+from sphsolver.numerics.kernel import wendland_w
+from sphsolver.numerics.motion import Translation
 from sphsolver.scenes.moving_square import moving_square, square_vertices
-from sphsolver.simulation import Simulation
+from sphsolver.numerics.simulation import Simulation
 
 
 @pytest.fixture(scope="module")

@@ -15,11 +15,11 @@ import pytest
 import yaml
 from scipy.optimize import minimize_scalar
 
-from sphsolver.geometry import (Circle, Polygon, TwinCircles, box_walls, circle_body,
+from sphsolver.scenes.geometry import (Circle, Polygon, TwinCircles, box_walls, circle_body,
                                 circle_wall, fill_lattice, polygon_body, polygon_distance,
                                 rectangle_body, rectangle_corners)
-from sphsolver.motion import Rotation
-from sphsolver.scenefile import SceneError, load_scene_file, read_scene_file
+from sphsolver.numerics.motion import Rotation
+from sphsolver.scenes.scenefile import SceneError, load_scene_file, read_scene_file
 from sphsolver.scenes import build_mixer
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -169,7 +169,7 @@ def test_blade_motions():
         assert bl.motion.centre == pytest.approx((-0.5 * 0.00035, 0.0))
         assert br.motion.centre == pytest.approx((0.5 * 0.00035, 0.0))
         assert bl.motion.omega == pytest.approx(w) and br.motion.omega == pytest.approx(sign * w)
-    # c0 from the viscous pressure in the tip-wall gap (sphsolver.soundspeed):
+    # c0 from the viscous pressure in the tip-wall gap (sphsolver.numerics.soundspeed):
     # c0^2 = nu U L / l^2 / delta, l = R - 0.5 L - |tip corner| from the hub
     L, U, W = 0.00035, w * 0.00035 / 2, 1 / 9
     gap = (R_CIRCLE - 0.5 - math.hypot(0.5, 0.5 * W)) * L

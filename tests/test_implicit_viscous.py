@@ -1,4 +1,4 @@
-"""The implicit viscous step (sphsolver.viscous): its matrix, its walls, analytical flows.
+"""The implicit viscous step (sphsolver.numerics.viscous): its matrix, its walls, analytical flows.
 
 Start-up Couette and Poiseuille (Morris, Fox & Zhu 1997 parameters, 20 rows
 across) at 10 and 100 times the explicit step beta_t dx^2 / nu, against the
@@ -26,14 +26,14 @@ step.
 import numpy as np
 import pytest
 
-from sphsolver import analytical as an
-from sphsolver import boundaries as bcs
-from sphsolver import schemes, viscous
+from sphsolver.numerics import analytical as an
+from sphsolver.numerics import boundaries as bcs
+from sphsolver.numerics import schemes, viscous
 from sphsolver.scenes.channel import channel
 from sphsolver.scenes.mixer import build_mixer
 from sphsolver.scenes.spinup import solid_body, spinup
 from sphsolver.scenes.taylor_couette import exact_velocity, taylor_couette
-from sphsolver.simulation import Simulation, SimulationDiverged, SolverOptions
+from sphsolver.numerics.simulation import Simulation, SimulationDiverged, SolverOptions
 
 L, NU, U0, F = 1e-3, 1e-6, 1.25e-5, 1e-4
 TIMES = (0.02, 0.05, 0.1, 0.2, 1.0)

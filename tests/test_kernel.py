@@ -1,7 +1,7 @@
 """Wendland C2 kernel (paper eq. 3): normalisation, moments, derivative, support.
 
 W(r, h) = 7 / (pi h^2) (1 - q)^4 (4 q + 1) for q = r / h < 1, 0 otherwise.
-The kernel functions are tested directly (``sphsolver.kernel``) and through the
+The kernel functions are tested directly (``sphsolver.numerics.kernel``) and through the
 gradient that ``neighbours.build`` stores for every pair (gx, gy = grad_i W_ij).
 """
 
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from sphsolver import neighbours
-from sphsolver.kernel import wendland_dwdr, wendland_w
+from sphsolver.numerics import neighbours
+from sphsolver.numerics.kernel import wendland_dwdr, wendland_w
 
 HS = [0.013, 0.1, 1.0, 2.5]
 

@@ -113,7 +113,7 @@ def test_vtk_snapshots(tmp_path):
 
 def test_divergence_keeps_partial_result(tmp_path):
     """A run the watchdog stops writes <stem>.partial.nc with its diagnosis, never the output."""
-    from sphsolver.simulation import SimulationDiverged
+    from sphsolver.numerics.simulation import SimulationDiverged
     out = tmp_path / "bad.nc"
     with pytest.raises(SimulationDiverged):
         mixer_case.run_case("circular", "co", 7.88, str(out), beta_t=3.0,
@@ -160,7 +160,7 @@ def test_bad_scene_file(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: x\nchamber: {type: circle, centre: [0, 0], radius: 1.2}\n"
                    "bodies: []\nconcentration: []\ncolour: red\n")
-    from sphsolver.scenefile import SceneError
+    from sphsolver.scenes.scenefile import SceneError
     with pytest.raises(SceneError, match="colour"):
         build_mixer(scene_file=str(bad))
 
@@ -191,7 +191,7 @@ def test_checkpoint_without_a_later_option_takes_its_earlier_value():
     import dataclasses
     import json
 
-    from sphsolver.options import SolverOptions
+    from sphsolver.numerics.options import SolverOptions
     from sphsolver.studies.driver import differences, params_json, with_later_options
     options = dataclasses.asdict(SolverOptions(beta_t=0.125))
     now = json.loads(params_json({f"option_{k}": v for k, v in options.items()} | {"re": 0.01}))

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sphsolver.motion import Fixed, Rotation, Translation
+from sphsolver.numerics.motion import Fixed, Rotation, Translation
 
 rng = np.random.default_rng(3)
 XR, YR = rng.uniform(-1, 1, 257), rng.uniform(-1, 1, 257)

@@ -1,6 +1,6 @@
 """Cell-linked-list neighbour list vs a brute-force O(N^2) search.
 
-The reference below is written independently of ``sphsolver.neighbours``:
+The reference below is written independently of ``sphsolver.numerics.neighbours``:
 minimum-image distances are taken as the shortest of the three images
 (k = -1, 0, 1 periods) instead of ``round``; the kernel is evaluated with numpy.
 Rules (module docstring of neighbours.py): pairs i != j with |r_ij| < h, no
@@ -15,7 +15,7 @@ import numba
 import numpy as np
 import pytest
 
-from sphsolver import neighbours
+from sphsolver.numerics import neighbours
 
 
 # ---------------------------------------------------------------- reference

@@ -23,8 +23,8 @@ import numba
 import numpy as np
 import pytest
 
-from sphsolver import neighbours
-from sphsolver import operators as op
+from sphsolver.numerics import neighbours
+from sphsolver.numerics import operators as op
 
 SEEDS = [0, 1, 2]
 ARRANGEMENTS = [(kind, seed) for kind in ("jittered", "random") for seed in SEEDS]
@@ -558,7 +558,7 @@ def test_conditioning_bound_removes_an_indefinite_laplacian_tensor():
 
 
 def test_solver_option_condition_limit_is_checked():
-    from sphsolver.options import SolverOptions
+    from sphsolver.numerics.options import SolverOptions
     with pytest.raises(ValueError, match="condition_limit"):
         SolverOptions(condition_limit=1.0).validate()
     assert SolverOptions(condition_limit=np.inf).validate().condition_limit == np.inf

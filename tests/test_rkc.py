@@ -1,4 +1,4 @@
-"""The Runge-Kutta-Chebyshev viscous step (sphsolver.viscous, SolverOptions(viscous="rkc")).
+"""The Runge-Kutta-Chebyshev viscous step (sphsolver.numerics.viscous, SolverOptions(viscous="rkc")).
 
 Its polynomial (exact properties), the stage recurrence against it, one
 stage against the fused pass's Laplacian, the bound on the spectral radius
@@ -14,9 +14,9 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from sphsolver import viscous
+from sphsolver.numerics import viscous
 from sphsolver.scenes.channel import channel
-from sphsolver.simulation import Simulation, SolverOptions
+from sphsolver.numerics.simulation import Simulation, SolverOptions
 from test_implicit_viscous import F, L, NU, U0, _channel_errors, _context_after
 
 
@@ -85,8 +85,8 @@ def test_stage_is_the_fused_pass_laplacian():
     storing them leaves the pass's own results unchanged."""
     from dataclasses import replace
 
-    from sphsolver import boundaries as bcs
-    from sphsolver import operators as op
+    from sphsolver.numerics import boundaries as bcs
+    from sphsolver.numerics import operators as op
     from sphsolver.scenes.mixer import build_mixer
     sim = Simulation(build_mixer("circular", "counter", 3.94, particles=800, spin_up_rev=0.25),
                      SolverOptions(beta_t=0.4))
@@ -139,7 +139,7 @@ def test_norm_bound_covers_the_largest_eigenvalue(scene):
     norm, 1.41 rho."""
     from dataclasses import replace
 
-    from sphsolver import schemes
+    from sphsolver.numerics import schemes
     if scene == "channel":
         sim = Simulation(channel(20, L=L, nu=NU, force=0.0, u_wall=U0), SolverOptions(shifting=0.0))
     elif scene == "periodic":      # no walls: the bound is the exact norm

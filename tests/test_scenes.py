@@ -5,9 +5,9 @@ import inspect
 import numpy as np
 import pytest
 
-from sphsolver.scene import Scene
+from sphsolver.scenes.scene import Scene
 from sphsolver.scenes import SCENES, scene_builder, scene_module
-from sphsolver.simulation import Simulation, SolverOptions
+from sphsolver.numerics.simulation import Simulation, SolverOptions
 
 
 @pytest.mark.parametrize("name", SCENES)
@@ -55,7 +55,7 @@ def test_speed_ratio_turns_the_second_blade_faster(rotation, ratio):
 
 def test_unequal_speeds_at_the_paper_hub_spacing_collide():
     """Hubs L apart: the swept discs touch, so blades at different speeds meet."""
-    from sphsolver.scenefile import SceneError
+    from sphsolver.scenes.scenefile import SceneError
     from sphsolver.scenes.mixer import build_mixer
     with pytest.raises(SceneError, match="collide"):
         build_mixer("twin", "co", 3.94, particles=800, speed_ratio=0.5)

@@ -1,4 +1,4 @@
-"""Particle shifting (sphsolver.shifting): the paper's form and the fickian form.
+"""Particle shifting (sphsolver.numerics.shifting): the paper's form and the fickian form.
 
 Exact properties: the fickian shift per unit time does not depend on dt, the
 concentration gradient vanishes on a uniform lattice (by symmetry), and a
@@ -8,9 +8,9 @@ particle pushed towards a neighbour is shifted back.
 import numpy as np
 import pytest
 
-from sphsolver.options import SHIFTING_FORMS, SolverOptions
+from sphsolver.numerics.options import SHIFTING_FORMS, SolverOptions
 from sphsolver.scenes.taylor_green import taylor_green
-from sphsolver.simulation import Simulation
+from sphsolver.numerics.simulation import Simulation
 
 
 def _scene(n=16):

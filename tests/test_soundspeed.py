@@ -1,11 +1,11 @@
-"""The sound speed from the pressures a scene makes (sphsolver.soundspeed)."""
+"""The sound speed from the pressures a scene makes (sphsolver.numerics.soundspeed)."""
 
 import math
 from pathlib import Path
 
 import pytest
 
-from sphsolver.soundspeed import sound_speed
+from sphsolver.numerics.soundspeed import sound_speed
 
 
 def test_each_criterion_binds_where_its_pressure_is_largest():

@@ -1,6 +1,6 @@
 """The tools of the SPHERIC test 6 error budget (sphsolver.studies.spheric6_error).
 
-* The potential-flow added mass of a square (sphsolver.potential_flow): far
+* The potential-flow added mass of a square (sphsolver.studies.potential_flow): far
   from the walls it is the unbounded value, C_A = 1.51 on the area
   pi L^2 / 4, i.e. 1.186 rho L^2 (DNV-RP-C205, table A-1); the grid
   converges from below (measured: 1.9 % low at 20 cells per unit in a
@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphsolver import potential_flow
-from sphsolver.options import SolverOptions, parse_overrides
+from sphsolver.studies import potential_flow
+from sphsolver.numerics.options import SolverOptions, parse_overrides
 from sphsolver.studies import spheric6_error as se
 
 UNBOUNDED_SQUARE = 1.51 * math.pi / 4.0     # rho L^2

@@ -1,4 +1,4 @@
-"""The density update as a list of terms (sphsolver.schemes), the step context and the citations.
+"""The density update as a list of terms (sphsolver.numerics.schemes), the step context and the citations.
 
 * each scheme's term list is the one its docstring names, and the dict of
   updates covers every scheme;
@@ -21,10 +21,10 @@ import numpy as np
 from test_operators import lattice  # the same particle sets
 import pytest
 
-from sphsolver import neighbours
-from sphsolver import operators as op
-from sphsolver import schemes
-from sphsolver.simulation import _Context
+from sphsolver.numerics import neighbours
+from sphsolver.numerics import operators as op
+from sphsolver.numerics import schemes
+from sphsolver.numerics.simulation import _Context
 
 ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "src" / "sphsolver"
@@ -224,7 +224,7 @@ def test_explicit_update_has_no_coupling_part():
 def test_context_lists_every_field_the_step_reads():
     fields = {f.name for f in dataclasses.fields(_Context)}
     used = set()
-    for name in ("schemes.py", "simulation.py", "forces.py"):
+    for name in ("numerics/schemes.py", "numerics/simulation.py", "numerics/forces.py", "numerics/viscous.py"):
         used |= set(re.findall(r"\bctx\.([A-Za-z_]\w*)", (SRC / name).read_text()))
     assert used <= fields, f"fields read but not declared: {sorted(used - fields)}"
     assert dataclasses.is_dataclass(_Context) and _Context.__doc__

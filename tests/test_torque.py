@@ -10,9 +10,9 @@ velocity is then within 0.1 % of the steady profile (measured).
 import numpy as np
 import pytest
 
-from sphsolver import forces
+from sphsolver.numerics import forces
 from sphsolver.scenes.taylor_couette import exact_torque, exact_velocity, taylor_couette
-from sphsolver.simulation import Simulation, SolverOptions
+from sphsolver.numerics.simulation import Simulation, SolverOptions
 
 R1, R2, OMEGA = 0.5, 1.0, 1.0
 

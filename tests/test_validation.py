@@ -1,4 +1,4 @@
-"""Time-stepping validation against analytical solutions (sphsolver.analytical).
+"""Time-stepping validation against analytical solutions (sphsolver.numerics.analytical).
 
 Each case is a runner of ``sphsolver.studies.validation`` (the same runners write
 ``results/validation/analytical.{md,json}`` through
@@ -54,7 +54,7 @@ def record(key, result):
 # ------------------------------------------------------------- scene contract
 @pytest.mark.parametrize("build", ["diffusion_box", "spinup", "taylor_green"])
 def test_validation_scene_contract(build):
-    """The Scene contract (sphsolver.scene): wall row at depth 0 + ghosts at dx, 2 dx; unit normals into the fluid;
+    """The Scene contract (sphsolver.scenes.scene): wall row at depth 0 + ghosts at dx, 2 dx; unit normals into the fluid;
     fluid lattice at spacing dx, >= dx/2 from every wall surface; h = 2.5 dx."""
     from sphsolver.scenes.diffusion_box import diffusion_box
     from sphsolver.scenes.spinup import spinup

@@ -20,10 +20,10 @@ initial lattice of the moving-square scene (dx = 1/8):
 import numpy as np
 import pytest
 
-from sphsolver import forces, schemes
-from sphsolver.options import SolverOptions
+from sphsolver.numerics import forces, schemes
+from sphsolver.numerics.options import SolverOptions
 from sphsolver.scenes.moving_square import moving_square, square_vertices
-from sphsolver.simulation import Simulation
+from sphsolver.numerics.simulation import Simulation
 
 G = np.array([0.7, -0.3])
 

@@ -9,10 +9,10 @@ clearance.
 import numpy as np
 import pytest
 
-from sphsolver import neighbours
-from sphsolver.boundaries import wall_clearance
+from sphsolver.numerics import neighbours
+from sphsolver.numerics.boundaries import wall_clearance
 from sphsolver.scenes.diffusion_box import diffusion_box
-from sphsolver.simulation import Simulation, SimulationDiverged, SolverOptions
+from sphsolver.numerics.simulation import Simulation, SimulationDiverged, SolverOptions
 
 DX = 0.1
 H = 2.5 * DX

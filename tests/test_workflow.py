@@ -758,7 +758,7 @@ def test_every_case_of_the_study_configs_builds(name):
     """Each case's scene passes the geometry checks (no blades that collide, no gap under
     2 dx) at the config's resolution."""
     import yaml
-    from sphsolver import sweep
+    from sphsolver.studies import sweep
     from sphsolver.studies.mixer import DEFAULTS, case_scene
     cfg = yaml.safe_load((ROOT / "config" / name).read_text())
     axes = sweep.load_axes(cfg.get("extra_axes", []))

@@ -1,6 +1,6 @@
 # Circular two-blade mixer (paper section 7, Fig. 4; docs: docs/geometry.md).
 # Lengths in units of the blade length L (physics.L, metres).  Read by
-# sphsolver.scenefile.load_scene_file / sphsolver.scenes.build_mixer(scene_file=...).
+# sphsolver.scenes.scenefile.load_scene_file / sphsolver.scenes.build_mixer(scene_file=...).
 # The blades give no omega_factor: build_mixer's `rotation` sets their sense
 # ("co": both +omega; "counter": the second blade turns at -omega).
 name: circular
@@ -12,7 +12,7 @@ physics:
   L: 0.00035        # blade length [m]
   nu: 1.0e-6        # kinematic viscosity [m^2/s]
   rho0: 1000.0      # reference density [kg/m^3]
-  density_variation: 0.01  # |rho/rho0 - 1| allowed: sets c0 (sphsolver.soundspeed); a mach: key wins
+  density_variation: 0.01  # |rho/rho0 - 1| allowed: sets c0 (sphsolver.numerics.soundspeed); a mach: key wins
   sc: 1000.0        # Schmidt number nu / alpha
 chamber:
   type: circle

@@ -18,11 +18,11 @@ import tempfile
 import traceback
 from pathlib import Path
 
-from . import sweep
 from .errors import EXIT_DIVERGED, EXIT_INTERRUPTED, EXIT_OK, UserError
-from .options import check_overrides, parse_overrides
-from .threads import use_threads  # noqa: F401  (the scripts call cli.use_threads)
+from .numerics.options import check_overrides, parse_overrides
+from .studies import sweep
 from .studies.mixer import DEFAULTS
+from .threads import use_threads  # noqa: F401  (the scripts call cli.use_threads)
 
 # --------------------------------------------------------------------------- errors
 class OneLineParser(argparse.ArgumentParser):
@@ -56,7 +56,7 @@ def guard(main, argv=None, prog=None):
     except Exception as exc:   # the watchdog and Ctrl-C during a run
         error = exc
         from .errors import RunInterrupted
-        from .simulation import SimulationDiverged
+        from .numerics.simulation import SimulationDiverged
         if isinstance(exc, RunInterrupted):
             code, line = exc.exit_code, _one_line(exc)
         elif isinstance(exc, SimulationDiverged):
@@ -110,7 +110,7 @@ def build_parser(prog="sphsolver-case"):
                                                   else f"; {axis.allowed_text()}"))
     case, num = groups["case"], groups["numerics"]
     case.add_argument("--scene", type=Path, default=None, metavar="FILE",
-                      help="YAML scene file (format: sphsolver.scenefile; examples in "
+                      help="YAML scene file (format: sphsolver.scenes.scenefile; examples in "
                            "config/scenes/) instead of --geometry; its 'name' labels the case")
     num.add_argument("--revolutions", type=float, default=DEFAULTS["revolutions"], metavar="R",
                      help="blade revolutions to simulate, > 0")
@@ -121,7 +121,7 @@ def build_parser(prog="sphsolver-case"):
                           "(config/convergence_mach.yaml)")
     num.add_argument("--density-variation", type=float, default=None, metavar="DELTA",
                      help="density variation |rho/rho0 - 1| that sets c0 from the largest "
-                          "pressure the blades make, in (0, 1) (sphsolver.soundspeed; "
+                          "pressure the blades make, in (0, 1) (sphsolver.numerics.soundspeed; "
                           "default: the scene's, 0.01)")
     num.add_argument("--threads", type=int, default=1, metavar="N",
                      help="Numba threads for this case, >= 1")

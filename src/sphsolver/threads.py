@@ -26,3 +26,9 @@ def use_threads(n):
     if not 1 <= n <= pool:
         raise UserError(f"--threads: {n} is not in 1..{pool} (the threads Numba has here)")
     numba.set_num_threads(n)
+
+
+def threads_in_use():
+    """The threads Numba runs on now (for the provenance of a result)."""
+    import numba
+    return int(numba.get_num_threads())

@@ -1,5 +1,5 @@
 # One solver run per case: a NetCDF file with the time series and snapshots.
-# The case's sweep-axis options come from sphsolver.sweep (common.smk).
+# The case's sweep-axis options come from sphsolver.studies.sweep (common.smk).
 
 
 rule run_case:

@@ -3,7 +3,7 @@
 # The sweep axes are declared once, in the package
 # (src/sphsolver/studies/mixer_axes.yaml, plus any `extra_axes` of the config):
 # the case names, the wildcard pattern, the run_case.py options and the
-# parameters that pair a case with its reference all come from sphsolver.sweep.
+# parameters that pair a case with its reference all come from sphsolver.studies.sweep.
 
 import itertools
 import sys
@@ -13,17 +13,17 @@ from snakemake.utils import validate
 validate(config, "../../config/schema/config.schema.yaml")
 
 try:
-    from sphsolver import sweep as sweeps
+    from sphsolver.studies import sweep as sweeps
     from sphsolver.errors import UserError
-    from sphsolver.options import SCHEMES, SHIFTING_FORMS
+    from sphsolver.numerics.options import SCHEMES, SHIFTING_FORMS
     from sphsolver.studies.mixer import DEFAULTS
 except ModuleNotFoundError as err:   # a checkout without `pip install`
     if err.name != "sphsolver":
         raise
     sys.path.insert(0, str(Path(workflow.basedir) / "src"))
-    from sphsolver import sweep as sweeps
+    from sphsolver.studies import sweep as sweeps
     from sphsolver.errors import UserError
-    from sphsolver.options import SCHEMES, SHIFTING_FORMS
+    from sphsolver.numerics.options import SCHEMES, SHIFTING_FORMS
     from sphsolver.studies.mixer import DEFAULTS
 
 RESULTS = config["results_dir"].rstrip("/")

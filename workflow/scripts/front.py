@@ -27,12 +27,12 @@ import xarray as xr
 
 REPO = Path(__file__).resolve().parents[2]
 try:
-    from sphsolver.options import shifting_form_of   # no Numba
+    from sphsolver.numerics.options import shifting_form_of   # no Numba
 except ModuleNotFoundError as err:   # a checkout without `pip install`
     if err.name != "sphsolver":
         raise
     sys.path.insert(0, str(REPO / "src"))
-    from sphsolver.options import shifting_form_of
+    from sphsolver.numerics.options import shifting_form_of
 
 
 def _status(a):

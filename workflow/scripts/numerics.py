@@ -32,7 +32,7 @@ import xarray as xr
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from table import CASE_ORDER, REFERENCE, _scalar, mixing_index_at, package_version  # noqa: E402
-from sphsolver.scenefile import DEFAULT_PHYSICS  # noqa: E402  (on the path: table.py)
+from sphsolver.scenes.scenefile import DEFAULT_PHYSICS  # noqa: E402  (on the path: table.py)
 from sphsolver.studies.mixer import DEFAULTS  # noqa: E402
 
 # the numerical parameters a set is defined by, as the NetCDF attributes name them

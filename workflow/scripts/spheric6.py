@@ -6,7 +6,7 @@ By hand, e.g.
     python workflow/scripts/spheric6.py --re 150 --scheme recoupled --particles 20000 \\
         --output results/validation/spheric6_Re150_recoupled.nc
 
-Samples the drag coefficient C_D (pressure and viscous parts, sphsolver.forces)
+Samples the drag coefficient C_D (pressure and viscous parts, sphsolver.numerics.forces)
 every --sample-dt seconds and writes a CF-style NetCDF file (variables
 cd_pressure, cd_viscous, cd on dimension time; the final fluid x, y, u, v, p
 as snapshot_* on dimension particle; every run parameter, the step count and
@@ -45,7 +45,7 @@ except ModuleNotFoundError as err:   # a checkout without `pip install`
         raise
     sys.path.insert(0, str(REPO / "src"))
     from sphsolver import cli, errors
-from sphsolver.options import (  # noqa: E402  (no Numba)
+from sphsolver.numerics.options import (  # noqa: E402  (no Numba)
     SCHEMES, SHIFTING_FORMS, check_overrides, parse_overrides)
 
 
@@ -71,7 +71,7 @@ def build_parser():
     p.add_argument("--fickian-a", type=float, default=None,
                    help="coefficient A of the fickian form (> 0; default: the study's, 2)")
     p.add_argument("--pressure", choices=("shepard", "linear"), default="shepard",
-                   help="wall-pressure evaluation for the force (sphsolver.forces)")
+                   help="wall-pressure evaluation for the force (sphsolver.numerics.forces)")
     p.add_argument("--max-density-error", type=float, default=0.05,
                    help="watchdog bound on |rho/rho0 - 1| (stops a diverging run), in (0, 1)")
     p.add_argument("--density-diffusion", type=float, default=0.0, metavar="DELTA",

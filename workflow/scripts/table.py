@@ -37,14 +37,14 @@ PAPER_TABLE1 = {
 
 
 def _sweep_module():
-    """sphsolver.sweep (the axes table), from ../../src if the package is not installed."""
+    """sphsolver.studies.sweep (the axes table), from ../../src if the package is not installed."""
     try:
-        from sphsolver import sweep
+        from sphsolver.studies import sweep
     except ModuleNotFoundError as err:
         if err.name != "sphsolver":
             raise
         sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src"))
-        from sphsolver import sweep
+        from sphsolver.studies import sweep
     return sweep
 
 

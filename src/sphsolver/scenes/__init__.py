@@ -4,7 +4,7 @@
 ``python -m sphsolver`` lists them and a test can build each one.
 
 * ``mixer``: the paper's two-blade circular and twin mixers (section 7,
-  docs/geometry.md), or any scene file (:mod:`sphsolver.scenefile`).
+  docs/geometry.md), or any scene file (:mod:`sphsolver.scenes.scenefile`).
 * ``moving_square``: SPHERIC test 6 (section 6).
 * ``channel``, ``taylor_green``, ``diffusion_box``, ``spinup``: the analytical
   validation flows.

@@ -2,12 +2,12 @@
 
 Every wall is a wall row on the surface (depth 0) plus two ghost rows at
 depths dx and 2 dx behind it, spacing ~dx along the wall, the normal of each
-particle pointing into the fluid (sphsolver.scene, "the Scene contract").
+particle pointing into the fluid (sphsolver.scenes.scene, "the Scene contract").
 """
 
 import numpy as np
 
-from ..scene import BoundarySet
+from .scene import BoundarySet
 
 GHOST_ROWS = 2
 

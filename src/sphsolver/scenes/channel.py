@@ -1,14 +1,14 @@
 """Plane channel between two walls, periodic along x: start-up Poiseuille and Couette flow.
 
-Analytical solutions (Morris, Fox & Zhu 1997): ``sphsolver.analytical``.
+Analytical solutions (Morris, Fox & Zhu 1997): ``sphsolver.numerics.analytical``.
 Walls at y = 0 and y = L: a wall row on each surface and two ghost rows behind
 it; fluid rows at y = dx, 2 dx, ..., L - dx.
 """
 
 import numpy as np
 
-from ..motion import Fixed, Translation
-from ..scene import H_OVER_DX, Body, BoundarySet, Scene, resolution_builder
+from ..numerics.motion import Fixed, Translation
+from .scene import H_OVER_DX, Body, BoundarySet, Scene, resolution_builder
 
 
 def _wall(xs, y0, normal_y, dx):

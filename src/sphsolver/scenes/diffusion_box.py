@@ -4,7 +4,7 @@ Box [0, Lx] x [0, Ly] closed by four fixed walls (wall row on the surface and
 two ghost rows behind, ``geometry.box_walls`` with diagonal corners), fluid at rest on the lattice
 (i + 1/2) dx, so that the particles tile the box exactly and the first row
 is dx/2 from each wall.  C = 1 for x > Lx/2, 0 otherwise; the exact solution
-is the cosine series ``sphsolver.analytical.diffusion_step`` (dC/dn = 0 at
+is the cosine series ``sphsolver.numerics.analytical.diffusion_step`` (dC/dn = 0 at
 x = 0 and x = Lx; the solution does not depend on y).
 
 Units are those of the problem's own scales: Lx = 1, alpha = 1, so time is in
@@ -31,17 +31,17 @@ doubles the error); the default aspect 0.25 keeps it to the end walls.
 
 import numpy as np
 
-from ..motion import Fixed
-from ..scene import H_OVER_DX, Body, Scene, resolution_builder
-from ..geometry import box_walls
+from ..numerics.motion import Fixed
 from ._walls import box_fluid
+from .geometry import box_walls
+from .scene import H_OVER_DX, Body, Scene, resolution_builder
 
 
 def exact(x, t, Lx=1.0, alpha=1.0, x_step=None, terms=400):
     """C(x, t) for C = 1 where x > x_step (default Lx/2), insulated at 0 and Lx.
 
     C = (1 - s) - sum_n (2 / (n pi)) sin(n pi s) cos(n pi x / Lx) e^{-alpha n^2 pi^2 t / Lx^2},
-    s = x_step / Lx; for s = 1/2 this is ``sphsolver.analytical.diffusion_step``.
+    s = x_step / Lx; for s = 1/2 this is ``sphsolver.numerics.analytical.diffusion_step``.
     """
     s = 0.5 if x_step is None else x_step / Lx
     x = np.asarray(x, float)

@@ -14,14 +14,14 @@ Numerics: dx = sqrt(fluid area / particles), corrected for the particle-free
 band dx/2 wide along the walls so that the lattice holds ~particles fluid
 particles (geometry.lattice_spacing; the plain formula gives ~4.5 % fewer);
 h = 2.5 dx
-(sphsolver.scene.H_OVER_DX); c0 from the pressures the blades make
-(sphsolver.soundspeed: inertia rho U^2 or the viscous pressure in the
+(sphsolver.scenes.scene.H_OVER_DX); c0 from the pressures the blades make
+(sphsolver.numerics.soundspeed: inertia rho U^2 or the viscous pressure in the
 narrowest tip-wall or blade-blade gap, over the density variation
 ``density_variation`` = 0.01), or tip speed / mach where a Mach number is
 given; U is the tip speed omega L / 2.
 
 Scene files.  ``build_mixer(scene_file=path)`` builds the scene described by
-a YAML file (format: :mod:`sphsolver.scenefile`; config/scenes/circular.yaml
+a YAML file (format: :mod:`sphsolver.scenes.scenefile`; config/scenes/circular.yaml
 and twin.yaml are the two defaults as data).  ``geometry`` is then ignored
 (the file's ``name`` labels the scene) and ``rotation`` selects nothing more
 than the sense of the *driven* bodies, those without omega_factor, omega or
@@ -47,11 +47,11 @@ import math
 
 import numpy as np
 
-from ..geometry import TwinCircles, fill_lattice, polygon_area
-from ..motion import Fixed
-from ..scene import H_OVER_DX, Body, Scene, resolution_builder
-from ..soundspeed import SoundSpeed, sound_speed
-from ..scenefile import (DEFAULT_PHYSICS, SceneError, body_motion, body_reach, body_shape,
+from ..numerics.motion import Fixed
+from ..numerics.soundspeed import SoundSpeed, sound_speed
+from .geometry import TwinCircles, fill_lattice, polygon_area
+from .scene import H_OVER_DX, Body, Scene, resolution_builder
+from .scenefile import (DEFAULT_PHYSICS, SceneError, body_motion, body_reach, body_shape,
                          chamber_shape, check_geometry, check_schema, check_types,
                          initial_concentration, omega_factors, read_scene_file, with_defaults)
 
@@ -210,7 +210,7 @@ def build_mixer(geometry="circular", rotation="co", re=3.94, sc=None, particles=
 
 def _sound_speed(d, P, report, rotation, motions, tip):
     """c0 of the scene: tip / mach where mach is given, else the largest pressure
-    the moving bodies make over density_variation (sphsolver.soundspeed) with
+    the moving bodies make over density_variation (sphsolver.numerics.soundspeed) with
     l the narrowest tip-wall or body-body gap over a revolution and L_b the
     longest moving body (2 x its reach: the blade length)."""
     L = P["L"]
@@ -289,7 +289,7 @@ PARAMS = {
     're': 'Reynolds number L^2 omega / (2 nu)',
     'sc': 'Schmidt number nu / alpha',
     'revolutions': "revolutions the scene is built for (the blade motion's span)",
-    'scene_file': 'a YAML scene file instead of geometry (sphsolver.scenefile)',
+    'scene_file': 'a YAML scene file instead of geometry (sphsolver.scenes.scenefile)',
     'spin_up_rev': 'revolutions over which the blades reach full speed',
     'speed_ratio': '|omega2 / omega1| (the omega of the first blade sets Re)',
 }

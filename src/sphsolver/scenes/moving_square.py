@@ -10,7 +10,7 @@ Nondimensional set-up of the benchmark (rho0 = 1, U_max = 1, L = 1, nu = 1/Re):
   which reproduces the benchmark's ``Motion_Body.dat`` to 1e-5 in velocity;
   that file (columns t, a, u, x) can be used instead (``motion_file``).
 
-Particles (sphsolver.scene, "the Scene contract"):
+Particles (sphsolver.scenes.scene, "the Scene contract"):
 
 * spacing dx = 1 / k with k = round(sqrt(N / 49)) from the requested fluid
   particle count N over the fluid area 49, so that the box and the square edges
@@ -25,7 +25,7 @@ Particles (sphsolver.scene, "the Scene contract"):
   faces overlap in the convex corners (intended: a fluid particle sees only the
   particles of the faces it is in front of); the depth-0 corner points belong to
   the bottom and top faces (``geometry.rectangle_body``).  The body is marked
-  ``force=True``; its drag is computed by :mod:`sphsolver.forces`.
+  ``force=True``; its drag is computed by :mod:`sphsolver.numerics.forces`.
 
 Sound speed.  The benchmark is incompressible; WCSPH needs c0 >> every flow
 speed and the pressure must be able to follow the body's acceleration.
@@ -47,9 +47,9 @@ from pathlib import Path
 import numpy as np
 from scipy.special import erf
 
-from ..geometry import box_walls, rectangle_body
-from ..motion import Fixed, Translation
-from ..scene import H_OVER_DX, Body, Scene, resolution_builder
+from ..numerics.motion import Fixed, Translation
+from .geometry import box_walls, rectangle_body
+from .scene import H_OVER_DX, Body, Scene, resolution_builder
 
 BOX = (10.0, 5.0)
 SIDE = 1.0

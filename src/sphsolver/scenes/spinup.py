@@ -32,9 +32,9 @@ Parameter choices (defaults):
 
 import numpy as np
 
-from ..motion import Rotation
-from ..scene import H_OVER_DX, Body, Scene, resolution_builder
+from ..numerics.motion import Rotation
 from ._walls import disc_fluid, ring_walls
+from .scene import H_OVER_DX, Body, Scene, resolution_builder
 
 
 def solid_body(x, y, omega=1.0, centre=(0.0, 0.0)):

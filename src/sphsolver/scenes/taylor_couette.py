@@ -20,10 +20,10 @@ import math
 
 import numpy as np
 
-from ..geometry import circle_body
-from ..motion import Fixed, Rotation
-from ..scene import H_OVER_DX, Body, Scene, resolution_builder
+from ..numerics.motion import Fixed, Rotation
 from ._walls import ring_walls
+from .geometry import circle_body
+from .scene import H_OVER_DX, Body, Scene, resolution_builder
 
 
 def exact_torque(mu, omega, r1, r2):

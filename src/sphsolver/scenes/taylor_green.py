@@ -1,6 +1,6 @@
 """Taylor-Green vortex in the periodic unit square (validation, no walls).
 
-Exact solution (sphsolver.analytical), L = 1, b = -8 pi^2 nu, nu = U L / Re:
+Exact solution (sphsolver.numerics.analytical), L = 1, b = -8 pi^2 nu, nu = U L / Re:
 
     u = -U e^{bt} cos(2 pi x) sin(2 pi y),   v = U e^{bt} sin(2 pi x) cos(2 pi y),
     p = p0 - rho0 (U^2 e^{2bt} / 4) (cos(4 pi x) + cos(4 pi y)),
@@ -30,7 +30,7 @@ Parameter choices:
 
 import numpy as np
 
-from ..scene import H_OVER_DX, Scene, resolution_builder
+from .scene import H_OVER_DX, Scene, resolution_builder
 
 
 def exact(x, y, t, U=1.0, Re=20.0, rho0=1.0, p0=0.0):

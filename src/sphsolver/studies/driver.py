@@ -11,7 +11,7 @@ the same way for all of them:
   and a resume that continues bit for bit, refused if the parameters differ;
 * the first Ctrl-C stops at the next sample with a checkpoint
   (:class:`~sphsolver.errors.RunInterrupted`), a second one at once;
-* the watchdog's :class:`~sphsolver.simulation.SimulationDiverged` ends the
+* the watchdog's :class:`~sphsolver.numerics.simulation.SimulationDiverged` ends the
   loop with what was recorded and the diagnosis as ``status``;
 * :func:`write` stores the Dataset atomically (``io.write_atomic``), a stopped
   run as ``<stem>.partial.nc`` unless the study keeps it as a result.
@@ -82,7 +82,7 @@ class Run:
     params: dict = field(default_factory=dict)
 
     def execute(self, resume=False):
-        from ..simulation import SimulationDiverged
+        from ..numerics.simulation import SimulationDiverged
         sim = self.sim
         series = {}
         wall_before, resumed_at = 0.0, None

@@ -15,8 +15,9 @@ import numpy as np
 import xarray as xr
 
 from .. import io
-from ..analytical import mixing_index
+from ..numerics.analytical import mixing_index
 from ..scenes.mixer import GEOMETRY_DEFAULTS
+from ..threads import use_threads
 from .driver import Run, checkpoint_path, write
 
 
@@ -25,7 +26,7 @@ from .driver import Run, checkpoint_path, write
 # relative size ~Mach through the chamber.
 SPIN_UP_REVOLUTIONS = 0.25
 # The sound speed keeps |rho/rho0 - 1| near 1 % (physics.density_variation,
-# sphsolver.soundspeed); the watchdog's 10 % leaves room for the blade tips'
+# sphsolver.numerics.soundspeed); the watchdog's 10 % leaves room for the blade tips'
 # local peaks and for runs at an explicit Mach number (at Mach 0.1 the tip
 # gap reaches 5-7 %, measured after the spin-up at 6,200 particles).
 MAX_DENSITY_ERROR = 0.10
@@ -129,7 +130,7 @@ def _energy(sim):
     Read only: nothing here changes the run (the D series is the same with
     and without these diagnostics).
     """
-    from .. import forces
+    from ..numerics import forces
     row, total = {}, 0.0
     for k, name in rotating_bodies(sim.scene):
         omega = sim.scene.bodies[k].motion.state(sim.t)[7]
@@ -241,11 +242,10 @@ def run_case(geometry, rotation, re, output, sc=D["sc"], speed_ratio=D["speed_ra
     bulk_viscosity), over those the keywords set; every option that ran is
     recorded as an ``option_*`` attribute.
     """
-    from ..options import TRANSPORTS
-    from ..simulation import Simulation, SolverOptions
+    from ..numerics.options import TRANSPORTS
+    from ..numerics.simulation import Simulation, SolverOptions
     if threads:
-        import numba
-        numba.set_num_threads(int(threads))
+        use_threads(threads)
     scn = case_scene(geometry, rotation, re, sc=sc, particles=particles, revolutions=revolutions,
                      scene=scene, speed_ratio=speed_ratio, hub_separation=hub_separation,
                      blade_phases=blade_phases, outline=outline, fillet=fillet,

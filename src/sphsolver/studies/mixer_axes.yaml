@@ -8,7 +8,7 @@
 # name:      the axis, the run_case keyword and the case file's attribute
 # option:    the run_case.py / sphsolver-case option that takes its value
 # type:      string | number | integer
-# allowed:   a list, or {registry: NAME} (sphsolver.sweep.REGISTRIES)
+# allowed:   a list, or {registry: NAME} (sphsolver.studies.sweep.REGISTRIES)
 # minimum / maximum (with exclusive_minimum / exclusive_maximum: true|false)
 # code:      the value's prefix in case names (circular-co-re3.94-n3100)
 # in_name:   always (part of every case name) | swept (only when the study
@@ -170,4 +170,4 @@ axes:
     code: ""
     in_name: swept
     role: paired
-    help: "viscous part of the predictor: explicit (dt <= beta_t dx^2 / nu), implicit (backward Euler, sphsolver.viscous: no viscous limit), trbdf2 (TR-BDF2, second order, two solves with one matrix: no viscous limit), rkc (Runge-Kutta-Chebyshev stages, sphsolver.viscous: no viscous limit) or auto (rkc in the steps where the viscous limit would bind, explicit elsewhere)"
+    help: "viscous part of the predictor: explicit (dt <= beta_t dx^2 / nu), implicit (backward Euler, sphsolver.numerics.viscous: no viscous limit), trbdf2 (TR-BDF2, second order, two solves with one matrix: no viscous limit), rkc (Runge-Kutta-Chebyshev stages, sphsolver.numerics.viscous: no viscous limit) or auto (rkc in the steps where the viscous limit would bind, explicit elsewhere)"

@@ -34,8 +34,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .. import forces, io
+from .. import io
+from ..numerics import forces
 from ..scenes.moving_square import moving_square, square_vertices
+from ..threads import threads_in_use, use_threads
 from .driver import Run, checkpoint_path
 
 WINDOW = (1.5, 8.0)
@@ -188,8 +190,8 @@ def metrics(ds, ref, window=WINDOW):
 
 # --------------------------------------------------------------------------- running
 FORCE_METHODS = {
-    "surface": "surface stress on wall-row elements (sphsolver.forces.body_force, eqs. 39-41)",
-    "pairwise": "sum of fluid-on-body-particle pair forces (sphsolver.forces.pairwise_force)",
+    "surface": "surface stress on wall-row elements (sphsolver.numerics.forces.body_force, eqs. 39-41)",
+    "pairwise": "sum of fluid-on-body-particle pair forces (sphsolver.numerics.forces.pairwise_force)",
 }
 
 
@@ -249,12 +251,11 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     the run continues from it, bit for bit, and refuses one made with other
     parameters.  The caller removes it once the result is written.
     """
-    from ..simulation import Simulation, SolverOptions
+    from ..numerics.simulation import Simulation, SolverOptions
     if force not in FORCE_METHODS:
         raise ValueError(f"force: unknown value {force!r}; allowed: {', '.join(FORCE_METHODS)}")
     if threads:
-        import numba
-        numba.set_num_threads(int(threads))
+        use_threads(threads)
     scene = moving_square(re=re, particles=particles, c0=c0, motion_file=motion_file,
                           t_end=max(10.0, t_end + 1.0))
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
@@ -323,16 +324,8 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     params.update(solver_options)
     info = dict(steps=int(sim.nstep), wall_time_s=float(out.wall_time_s), status=out.status,
                 clearance_acted=int(sim.clearance_acted),
-                numba_threads=_threads(), t_final=float(sim.t), **io.provenance())
+                numba_threads=threads_in_use(), t_final=float(sim.t), **io.provenance())
     return _dataset(out.series, f, params, info)
-
-
-def _threads():
-    try:
-        import numba
-        return int(numba.get_num_threads())
-    except Exception:   # pragma: no cover
-        return -1
 
 
 def _dataset(rec, f, params, info):

@@ -21,8 +21,8 @@
 
 import numpy as np
 
-from .. import potential_flow
 from ..scenes.moving_square import CENTRE0, SIDE, pulse_velocity
+from . import potential_flow
 from .spheric6 import COVER_TOL, WINDOW, moving_average
 
 PULSE_END = 0.8         # s: U(0.8) = 0.974 U_max, the pulse is over

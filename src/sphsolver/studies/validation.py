@@ -5,7 +5,7 @@ it and returns a flat dict of plain numbers (errors, figures, run time), so
 that ``tests/test_validation.py`` asserts on the same figures that
 ``workflow/scripts/validation_report.py`` writes to
 ``results/validation/analytical.{md,json}``.  The analytical solutions are
-those of ``sphsolver.analytical``.
+those of ``sphsolver.numerics.analytical``.
 
 Resolutions and physical parameters are the scene defaults unless noted; the
 reasons for them are in the scene modules' docstrings.
@@ -16,14 +16,14 @@ import time
 
 import numpy as np
 
-from .. import analytical as an
-from .. import neighbours
+from ..numerics import analytical as an
+from ..numerics import neighbours
+from ..numerics.simulation import Simulation, SimulationDiverged, SolverOptions
 from ..scenes.channel import channel
 from ..scenes.diffusion_box import diffusion_box
 from ..scenes.diffusion_box import exact as diffusion_exact
 from ..scenes.spinup import solid_body, spinup
 from ..scenes.taylor_green import taylor_green
-from ..simulation import Simulation, SimulationDiverged, SolverOptions
 from .driver import sample
 
 
@@ -166,7 +166,7 @@ def run_taylor_green_long(scheme="recoupled", n=50, Re=100.0, shifting_form="fic
     At Re = 100 and t = 2 the kinetic energy has fallen by e^-3.2: the
     arrangement must survive the stretching at the stagnation points, which
     the paper's shifting cannot undo (scenes/taylor_green.py) and the fickian
-    form does (sphsolver.shifting).
+    form does (sphsolver.numerics.shifting).
     """
     from ..scenes.taylor_green import exact
     sc = taylor_green(n, Re=Re)

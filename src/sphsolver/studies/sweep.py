@@ -26,9 +26,9 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from .errors import UserError
+from ..errors import UserError
 
-AXES_FILE = Path(__file__).resolve().parent / "studies" / "mixer_axes.yaml"
+AXES_FILE = Path(__file__).resolve().parent / "mixer_axes.yaml"
 
 AXIS_SCHEMA = {
     "type": "object",
@@ -59,20 +59,20 @@ AXIS_SCHEMA = {
 def _registry(name):
     """Allowed values that live in the code: schemes, shifting forms, the mixer's shapes and senses."""
     if name == "schemes":
-        from .options import SCHEMES
+        from ..numerics.options import SCHEMES
         return tuple(SCHEMES)
     if name == "shifting_forms":
-        from .options import SHIFTING_FORMS
+        from ..numerics.options import SHIFTING_FORMS
         return tuple(SHIFTING_FORMS)
     if name in ("geometries", "rotations", "blade_phases", "outlines"):
-        from .scenes import mixer
+        from ..scenes import mixer
         return {"geometries": mixer.GEOMETRIES, "rotations": mixer.ROTATIONS,
                 "blade_phases": tuple(mixer.BLADE_PHASES), "outlines": mixer.OUTLINES}[name]
     if name == "transports":
-        from .options import TRANSPORTS
+        from ..numerics.options import TRANSPORTS
         return tuple(TRANSPORTS)
     if name == "viscous":
-        from .options import VISCOUS
+        from ..numerics.options import VISCOUS
         return tuple(VISCOUS)
     raise UserError(f"allowed.registry: {name!r} is not a registry; allowed: "
                     f"{', '.join(REGISTRIES)}")

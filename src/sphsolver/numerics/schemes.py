@@ -38,7 +38,7 @@ A new term is one function and one entry, as delta-SPH density diffusion
     STANDARD_DENSITY = DensityUpdate((VELOCITY_DIVERGENCE, DENSITY_DIFFUSION), explicit_update)
 
 Each step function takes the Simulation's step context ``ctx``
-(:class:`sphsolver.simulation._Context`: neighbour list, volumes, B, B^, E
+(:class:`sphsolver.numerics.simulation._Context`: neighbour list, volumes, B, B^, E
 already computed for the current positions), the state and
 ``extra``: scalar fields (rows, boundary values filled) whose gradient and
 Laplacian the step should compute in the same pass (the concentration), and
@@ -128,7 +128,7 @@ def _divergence(ctx, u, v):
 
 def _viscous_update(ctx, s, dt, lap_u, lap_v, rkc=None):
     """V* = V^n + dt (g + nu lap V^n) [SSF2014, eq. 20], Laplacian [FM2011];
-    or, with ctx.implicit_viscous, (I - dt nu L) V* = V^n + dt g (sphsolver.viscous);
+    or, with ctx.implicit_viscous, (I - dt nu L) V* = V^n + dt g (sphsolver.numerics.viscous);
     or, with ctx.viscous_trbdf2, by TR-BDF2 (viscous.trbdf2_update);
     or, with ctx.chebyshev, by Runge-Kutta-Chebyshev stages (viscous.rkc_update)."""
     if ctx.chebyshev:
@@ -159,7 +159,7 @@ class DensityInputs:
     """What a density term may use: the step context, the state, dt, and the
     quantities the scheme's operator pass has already computed.
 
-    ctx            : the step context (:class:`sphsolver.simulation._Context`)
+    ctx            : the step context (:class:`sphsolver.numerics.simulation._Context`)
     s              : the state at t^n (all particles)
     dt             : the time step
     rho_n          : fluid density rho^n, (nf,)
@@ -394,4 +394,4 @@ def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads, accel=None):
 
 
 SCHEMES = {"recoupled": step_recoupled, "standard": step_standard}
-assert SCHEMES.keys() == options.SCHEMES.keys(), "sphsolver.options.SCHEMES lists the schemes"
+assert SCHEMES.keys() == options.SCHEMES.keys(), "sphsolver.numerics.options.SCHEMES lists the schemes"

@@ -8,7 +8,7 @@ Each study says where it departs from these defaults, and why
 
 from dataclasses import dataclass, fields
 
-# Particle-shifting forms, name -> what it is (sphsolver.shifting; the first
+# Particle-shifting forms, name -> what it is (sphsolver.numerics.shifting; the first
 # is the default).  Kept here, without Numba, for the command line and checks.
 SHIFTING_FORMS = {
     "paper": "dr = eps R_i every step (eqs. 29-34) [SSF2014], [XSL2009]",
@@ -16,7 +16,7 @@ SHIFTING_FORMS = {
 }
 
 # The time-integration schemes, name -> what it is (implementations:
-# sphsolver.schemes.SCHEMES, keyed by the same names; the first is the default).
+# sphsolver.numerics.schemes.SCHEMES, keyed by the same names; the first is the default).
 SCHEMES = {
     "recoupled": "the paper's re-coupled predictor-corrector (eqs. 18-27) [SSF2014], [FM2012]",
     "standard": "standard WCSPH (eqs. 14-17)",
@@ -25,13 +25,13 @@ SCHEMES = {
 # The viscous part of the predictor (eqs. 20-21), name -> what it is.
 VISCOUS = {
     "explicit": "V* = V^n + dt (g + nu L V^n); dt <= beta_t dx^2 / nu (eq. 28)",
-    "implicit": "(I - theta dt nu L) V* = V^n + dt g + (1 - theta) dt nu L V^n (sphsolver.viscous; "
+    "implicit": "(I - theta dt nu L) V* = V^n + dt g + (1 - theta) dt nu L V^n (sphsolver.numerics.viscous; "
                 "theta 1 backward Euler, 0.5 Crank-Nicolson); no viscous limit",
     "trbdf2": "TR-BDF2: a trapezoidal stage to t + gamma dt, then BDF2, both solving with "
-              "I - (gamma / 2) dt nu L, gamma = 2 - sqrt 2 (sphsolver.viscous.trbdf2_update): "
+              "I - (gamma / 2) dt nu L, gamma = 2 - sqrt 2 (sphsolver.numerics.viscous.trbdf2_update): "
               "second order in the viscous sub-step (walls and g held over the step) and "
               "L-stable; no viscous limit",
-    "rkc": "V* by s first-order Runge-Kutta-Chebyshev stages (sphsolver.viscous.rkc_update), "
+    "rkc": "V* by s first-order Runge-Kutta-Chebyshev stages (sphsolver.numerics.viscous.rkc_update), "
            "s ~ sqrt(dt nu rho(L) / 2) Laplacian evaluations; no viscous limit",
     "auto": "rkc in the steps where dx^2 / nu would be the smallest limit of eq. 28, "
             "explicit in the others",

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .motion import Fixed, Motion
+from ..numerics.motion import Fixed, Motion
 
 # Support radius h / lattice spacing dx of every scene: ~19 neighbours, the
 # smallest radius at which B and B^ stay well conditioned on disordered

@@ -98,7 +98,7 @@ def velocity_coupling(nf, start, nbr, rx, ry, w, bnx, bny, bdepth):
 
     boundary_velocity is affine in the fluid velocities: u_b = c_b - g_b sum_f W_bf u_f,
     with c_b its value for fluid at rest; the implicit viscous step
-    (sphsolver.viscous) uses g_b to put the no-slip walls into its matrix, the
+    (sphsolver.numerics.viscous) uses g_b to put the no-slip walls into its matrix, the
     RKC step g_b wsum_b (the absolute row sum of u_b's coupling) to bound its norm.
     """
     nb_ = bnx.size
@@ -227,7 +227,7 @@ def wall_clearance(nf, start, nbr, rx, ry, r, bnx, bny, bdepth, ub, vb, u, v, dt
 
 @nb.njit(cache=True)
 def rigid_pose(cx, cy, vx, vy, ax, ay, c, s, om, al, c0x, c0y, xr, yr, nxr, nyr, out):
-    """Boundary particles of a rigid body in its pose (sphsolver.motion's module
+    """Boundary particles of a rigid body in its pose (sphsolver.numerics.motion's module
     docstring): reference points (xr, yr) about the reference centre (c0x, c0y)
     and normals (nxr, nyr), for a body at centre (cx, cy), velocity (vx, vy),
     acceleration (ax, ay), angle with cosine c and sine s, omega om and alpha al,

@@ -282,7 +282,7 @@ def gradient_laplacian(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E, f, m, rho
     so that by the triangle inequality
         sum_j |L_eff,ij| <= |sum_k a_k| + sum_k |a_k| weights[j],
     and max(row_bounds) >= ||L_eff||_inf >= rho(L_eff): what the
-    Runge-Kutta-Chebyshev stages (sphsolver.viscous) need, for two loads and
+    Runge-Kutta-Chebyshev stages (sphsolver.numerics.viscous) need, for two loads and
     two multiply-adds per pair.
     """
     if not 1 <= f.shape[0] <= MAX_FUSED or fc.shape[0] > 1:
@@ -588,7 +588,7 @@ def laplacian_coefficients(nf, start, nbr, rx, ry, r, gx, gy, V, B, Bh, E):
     lap f_i = sum_k a_k (f_j - f_i) over the pairs k = (i, j) of fluid row i,
         a_k = -2 [ c_ij / |r_ij| + (B_i^T E_i) . V_j dW_ij ],
     the same sums as :func:`gradient_laplacian` (which applies them to one
-    field), so that an implicit step (sphsolver.viscous) can assemble the
+    field), so that an implicit step (sphsolver.numerics.viscous) can assemble the
     matrix.  Returns a (start[nf],) array aligned with the fluid rows' pairs.
     """
     a = np.zeros(start[nf])
@@ -642,7 +642,7 @@ def rkc_stage(nf, start, nbr, a, u, v, pu, pv, mu, nu_, c, gx, gy, nu):
 
 @nb.njit(cache=True)
 def implicit_viscous_matrix(nf, start, nbr, a, g, w, scale):
-    """CSR of A = I - scale L_eff, L_eff = L_ff + L_fb G (sphsolver.viscous).
+    """CSR of A = I - scale L_eff, L_eff = L_ff + L_fb G (sphsolver.numerics.viscous).
 
     a: the pair coefficients of :func:`laplacian_coefficients` (fluid rows);
     boundary particle b = nbr - nf takes u_b = c_b - g_b sum_f W_bf u_f

@@ -17,7 +17,7 @@ Keys (every mapping refuses unknown keys):
 
 * ``physics``: L [m], nu [m^2/s], rho0 [kg/m^3], sc (nu / alpha), and the
   sound speed as either ``density_variation`` delta (default 0.01: c0 from the
-  pressures the scene makes, :mod:`sphsolver.soundspeed`) or ``mach`` (tip
+  pressures the scene makes, :mod:`sphsolver.numerics.soundspeed`) or ``mach`` (tip
   speed / c0, which wins when given).  All optional (defaults: the paper's values).
 * ``chamber``: ``{type: circle, centre, radius}``, ``{type: twin_circles,
   centre, hub_separation, fillet, area}`` (r solved so that the filleted
@@ -51,13 +51,13 @@ import jsonschema
 import numpy as np
 import yaml
 
+from ..errors import UserError
+from ..numerics.motion import Fixed, Rotation, Translation
 from .geometry import (Circle, Polygon, Rectangle, TwinCircles, fill_lattice,
                        lattice_spacing, polygon_area, polygon_distance, segments_cross)
-from .errors import UserError
-from .motion import Fixed, Rotation, Translation
 
 # mach None: c0 from the pressures the scene makes, at density variation
-# delta (sphsolver.soundspeed); an explicit mach wins.
+# delta (sphsolver.numerics.soundspeed); an explicit mach wins.
 DEFAULT_PHYSICS = {"L": 0.00035, "nu": 1.0e-6, "rho0": 1000.0, "mach": None,
                    "density_variation": 0.01, "sc": 1000.0}
 DEFAULT_PARTICLES = 6200

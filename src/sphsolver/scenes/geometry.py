@@ -2,8 +2,8 @@
 
 Pure numpy.  Everything here is scale-free (any consistent length unit).
 
-Boundary particles follow the layout of the data contract (sphsolver.scene, docs/contributing.md) and of
-the paper's section 5 (ghost particles after Lee et al. 2008): a wall row ON
+Boundary particles follow the layout of the data contract (scenes.scene,
+docs/contributing.md) and of the paper's section 5 (ghost particles after Lee et al. 2008): a wall row ON
 the surface (depth 0) and two ghost rows at depth dx and 2 dx behind it, spaced
 ~dx along the wall, each particle carrying the unit normal of ITS wall,
 pointing into the fluid.  The solver lets a fluid particle see a boundary
@@ -613,7 +613,7 @@ class TwinCircles:
 def fill_lattice(chamber_sdf, bodies_sdfs, dx, bbox):
     """Fluid particles: lattice points ((i + 1/2) dx, (j + 1/2) dx) inside bbox
     (xmin, xmax, ymin, ymax) at least dx/2 from the chamber wall and from every
-    body (sphsolver.scene), i.e. chamber_sdf >= dx/2 and body sdf >= dx/2.
+    body (sphsolver.scenes.scene), i.e. chamber_sdf >= dx/2 and body sdf >= dx/2.
 
     The half-spacing offset puts no particle on the axes, so a geometry
     symmetric about y = 0 gives a mirror-symmetric lattice.

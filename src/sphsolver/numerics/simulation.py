@@ -16,11 +16,11 @@ from . import neighbours
 from . import operators as op
 from . import schemes
 from .boundaries import boundary_scalar, wall_clearance
-from .motion import Fixed
-from .options import SolverOptions  # noqa: F401  (re-exported: sphsolver.simulation.SolverOptions)
 from .kernel import wendland_w
-from .viscous import Preconditioner, ViscousSolveFailed
+from .motion import Fixed
+from .options import SolverOptions  # noqa: F401  (re-exported: simulation.SolverOptions)
 from .shifting import ANTI_CLUMPING, apply_shift, concentration_gradient, shift_vector
+from .viscous import Preconditioner, ViscousSolveFailed
 
 
 class SimulationDiverged(RuntimeError):
@@ -80,7 +80,7 @@ class _Context:
     h: float = 0.0                  # kernel support radius
     density_diffusion: float = 0.0  # delta of delta-SPH (schemes.density_diffusion); 0: off
     bulk_viscosity: float = 0.0     # zeta / rho0 (schemes._pressure_correction); 0: off
-    implicit_viscous: bool = False  # backward Euler / Crank-Nicolson predictor (sphsolver.viscous)
+    implicit_viscous: bool = False  # backward Euler / Crank-Nicolson predictor (viscous)
     viscous_rtol: float = 1e-10     # its GMRES tolerance
     viscous_theta: float = 1.0      # 1: backward Euler, 0.5: Crank-Nicolson
     viscous_trbdf2: bool = False    # the TR-BDF2 predictor (viscous.trbdf2_update)
@@ -399,7 +399,7 @@ class Simulation:
         self._watchdog()
 
     def _shift(self, ctx, dt, u, v):
-        """The shifting displacement (nf, 2) of the configured form (sphsolver.shifting)."""
+        """The shifting displacement (nf, 2) of the configured form (shifting)."""
         if self.opt.shifting_form == "paper":
             return self.opt.shifting * ctx.R
         nl, sc = ctx.nl, self.scene
