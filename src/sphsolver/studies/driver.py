@@ -61,7 +61,9 @@ class Run:
     measure(sim, k) -> dict: the sample's values (plain floats).
     advance(sim, k, target): bring sim to the target (default ``sim.run_until``).
     progress_every: a progress line each time this fraction of the targets is
-    passed (0: none).  describe(sample) -> str: the study's part of the line.
+    passed (0: none), and at the first sample after progress_minutes without
+    one (a 15-revolution run at Re 0.01 takes ~20 min per 5 %).
+    describe(sample) -> str: the study's part of the line.
     checkpoint: path of the checkpoint file (None: no checkpoints, no resume).
     state: an object with ``to_arrays()`` and ``from_arrays(d)`` holding what
     the study keeps besides the series (the mixer's snapshots), checkpointed too.
@@ -75,6 +77,7 @@ class Run:
     advance: object = None
     label: str = ""
     progress_every: float = 0.05
+    progress_minutes: float = 5.0
     describe: object = None
     checkpoint: str = None
     checkpoint_minutes: float = 0.0
@@ -91,7 +94,7 @@ class Run:
             resumed_at = sim.t
         done = len(next(iter(series.values()), []))
         n = len(self.targets)
-        t_start = last_ckpt = time.time()
+        t_start = last_ckpt = last_report = time.time()
         steps0, done0 = sim.nstep, done
         next_report = 0.0
         out = Outcome(series, resumed_at=resumed_at)
@@ -105,9 +108,12 @@ class Run:
                     for key, value in self.measure(sim, k).items():
                         series.setdefault(key, []).append(value)
                     frac = (k + 1) / n
-                    if self.progress_every and (frac >= next_report or k == n - 1):
+                    late = time.time() - last_report > 60.0 * self.progress_minutes
+                    if self.progress_every and (frac >= next_report or k == n - 1 or late):
                         self._report(k, n, frac, series, t_start, steps0, done0)
-                        next_report = frac + self.progress_every
+                        last_report = time.time()
+                        if frac >= next_report:
+                            next_report = frac + self.progress_every
                     more = k < n - 1
                     if interrupt["set"] and more and self.checkpoint:
                         self._save(series, wall_before + time.time() - t_start)
