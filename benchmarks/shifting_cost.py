@@ -17,8 +17,8 @@ import numba
 import numpy as np
 
 from sphsolver.numerics.options import SolverOptions
-from sphsolver.scenes.mixer import build_mixer
 from sphsolver.numerics.simulation import Simulation
+from sphsolver.scenes.mixer import build_mixer
 from sphsolver.studies.mixer import DEFAULTS
 
 ROOT = Path(__file__).resolve().parents[1]

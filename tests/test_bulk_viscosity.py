@@ -28,10 +28,10 @@ import math
 import numpy as np
 import pytest
 
-from sphsolver.scenes.scene import H_OVER_DX, Scene
-from sphsolver.scenes.channel import channel
-from sphsolver.scenes.taylor_green import taylor_green
 from sphsolver.numerics.simulation import BULK_LIMIT, Simulation, SolverOptions
+from sphsolver.scenes.channel import channel
+from sphsolver.scenes.scene import H_OVER_DX, Scene
+from sphsolver.scenes.taylor_green import taylor_green
 
 K = 2.0 * math.pi
 

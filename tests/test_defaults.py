@@ -12,9 +12,9 @@ from pathlib import Path
 import yaml
 
 from sphsolver import cli
-from sphsolver.studies import sweep
 from sphsolver.numerics.options import SCHEMES, TRANSPORTS, SolverOptions
 from sphsolver.scenes.scene import H_OVER_DX
+from sphsolver.studies import sweep
 from sphsolver.studies import mixer
 from sphsolver.studies.mixer import DEFAULTS
 

@@ -5,8 +5,8 @@ import pytest
 
 from sphsolver.numerics import neighbours
 from sphsolver.numerics import operators as op
-from sphsolver.scenes.scene import H_OVER_DX
 from sphsolver.numerics.simulation import SolverOptions
+from sphsolver.scenes.scene import H_OVER_DX
 
 
 def _cloud(n=24, jitter=0.15, seed=1):

@@ -37,3 +37,8 @@ def test_a_slow_run_reports_on_time_too(caplog):
 
 def test_no_progress_means_none(caplog):
     assert _lines(caplog, progress_every=0.0, progress_minutes=1e-5) == []
+
+
+def test_progress_minutes_zero_means_no_timed_lines(caplog):
+    # as checkpoint_minutes = 0 means no timed checkpoints
+    assert len(_lines(caplog, progress_every=0.5, progress_minutes=0.0)) == 3

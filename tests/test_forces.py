@@ -24,8 +24,8 @@ import pytest
 from sphsolver.numerics import forces
 from sphsolver.numerics.kernel import wendland_w
 from sphsolver.numerics.motion import Translation
-from sphsolver.scenes.moving_square import moving_square, square_vertices
 from sphsolver.numerics.simulation import Simulation
+from sphsolver.scenes.moving_square import moving_square, square_vertices
 
 
 @pytest.fixture(scope="module")

@@ -15,12 +15,12 @@ import pytest
 import yaml
 from scipy.optimize import minimize_scalar
 
-from sphsolver.scenes.geometry import (Circle, Polygon, TwinCircles, box_walls, circle_body,
-                                circle_wall, fill_lattice, polygon_body, polygon_distance,
-                                rectangle_body, rectangle_corners)
 from sphsolver.numerics.motion import Rotation
-from sphsolver.scenes.scenefile import SceneError, load_scene_file, read_scene_file
+from sphsolver.scenes.geometry import (Circle, Polygon, TwinCircles, box_walls, circle_body,
+                                       circle_wall, fill_lattice, polygon_body,
+                                       polygon_distance, rectangle_body, rectangle_corners)
 from sphsolver.scenes import build_mixer
+from sphsolver.scenes.scenefile import SceneError, load_scene_file, read_scene_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "config" / "scenes"

@@ -29,11 +29,11 @@ import pytest
 from sphsolver.numerics import analytical as an
 from sphsolver.numerics import boundaries as bcs
 from sphsolver.numerics import schemes, viscous
+from sphsolver.numerics.simulation import Simulation, SimulationDiverged, SolverOptions
 from sphsolver.scenes.channel import channel
 from sphsolver.scenes.mixer import build_mixer
 from sphsolver.scenes.spinup import solid_body, spinup
 from sphsolver.scenes.taylor_couette import exact_velocity, taylor_couette
-from sphsolver.numerics.simulation import Simulation, SimulationDiverged, SolverOptions
 
 L, NU, U0, F = 1e-3, 1e-6, 1.25e-5, 1e-4
 TIMES = (0.02, 0.05, 0.1, 0.2, 1.0)

@@ -7,6 +7,7 @@ functions count too.
 """
 
 import ast
+import hashlib
 from pathlib import Path
 
 import pytest
@@ -70,3 +71,11 @@ def test_the_check_sees_an_upward_import():
     found = list(imports(probe, "def f():\n    from ..scenes import mixer\n"))
     assert found == ["sphsolver.scenes.mixer"]
     assert RANK[layer(found[0])] > RANK[layer("sphsolver.numerics._probe")]
+
+
+def test_the_provenance_hash_reads_every_core_file():
+    """io.CORE_FILES names files that exist, so core_sources_sha1 hashes them all."""
+    from sphsolver import io
+    assert all((PKG / name).is_file() for name in io.CORE_FILES), io.CORE_FILES
+    empty = hashlib.sha1().hexdigest()[:12]
+    assert io.provenance()["core_sources_sha1"] != empty

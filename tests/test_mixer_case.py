@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphsolver.studies import mixer as mixer_case
 from sphsolver.scenes.mixer import build_mixer
+from sphsolver.studies import mixer as mixer_case
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 COARSE = dict(particles=800, revolutions=0.2, samples_per_revolution=20,

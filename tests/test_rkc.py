@@ -15,8 +15,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from sphsolver.numerics import viscous
-from sphsolver.scenes.channel import channel
 from sphsolver.numerics.simulation import Simulation, SolverOptions
+from sphsolver.scenes.channel import channel
 from test_implicit_viscous import F, L, NU, U0, _channel_errors, _context_after
 
 

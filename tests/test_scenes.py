@@ -5,9 +5,9 @@ import inspect
 import numpy as np
 import pytest
 
-from sphsolver.scenes.scene import Scene
-from sphsolver.scenes import SCENES, scene_builder, scene_module
 from sphsolver.numerics.simulation import Simulation, SolverOptions
+from sphsolver.scenes import SCENES, scene_builder, scene_module
+from sphsolver.scenes.scene import Scene
 
 
 @pytest.mark.parametrize("name", SCENES)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from sphsolver.numerics.options import SHIFTING_FORMS, SolverOptions
-from sphsolver.scenes.taylor_green import taylor_green
 from sphsolver.numerics.simulation import Simulation
+from sphsolver.scenes.taylor_green import taylor_green
 
 
 def _scene(n=16):

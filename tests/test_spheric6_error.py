@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphsolver.studies import potential_flow
 from sphsolver.numerics.options import SolverOptions, parse_overrides
+from sphsolver.studies import potential_flow
 from sphsolver.studies import spheric6_error as se
 
 UNBOUNDED_SQUARE = 1.51 * math.pi / 4.0     # rho L^2

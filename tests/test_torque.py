@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from sphsolver.numerics import forces
-from sphsolver.scenes.taylor_couette import exact_torque, exact_velocity, taylor_couette
 from sphsolver.numerics.simulation import Simulation, SolverOptions
+from sphsolver.scenes.taylor_couette import exact_torque, exact_velocity, taylor_couette
 
 R1, R2, OMEGA = 0.5, 1.0, 1.0
 

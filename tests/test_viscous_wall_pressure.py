@@ -22,8 +22,8 @@ import pytest
 
 from sphsolver.numerics import forces, schemes
 from sphsolver.numerics.options import SolverOptions
-from sphsolver.scenes.moving_square import moving_square, square_vertices
 from sphsolver.numerics.simulation import Simulation
+from sphsolver.scenes.moving_square import moving_square, square_vertices
 
 G = np.array([0.7, -0.3])
 

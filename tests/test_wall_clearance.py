@@ -11,8 +11,8 @@ import pytest
 
 from sphsolver.numerics import neighbours
 from sphsolver.numerics.boundaries import wall_clearance
-from sphsolver.scenes.diffusion_box import diffusion_box
 from sphsolver.numerics.simulation import Simulation, SimulationDiverged, SolverOptions
+from sphsolver.scenes.diffusion_box import diffusion_box
 
 DX = 0.1
 H = 2.5 * DX

@@ -128,8 +128,11 @@ def load_npz(path):
         return {k: z[k] for k in z.files}
 
 
-CORE_FILES = ("kernel", "neighbours", "operators", "boundaries", "schemes", "shifting",
-              "simulation", "motion", "scene")
+# the solver's core sources, relative to the package (tests/test_layers.py checks
+# that each exists: a moved file would otherwise drop silently out of the hash)
+CORE_FILES = tuple(f"numerics/{m}.py" for m in ("kernel", "neighbours", "operators", "boundaries",
+                                                "schemes", "shifting", "simulation", "motion")) \
+    + ("scenes/scene.py",)
 
 
 def provenance():
@@ -140,7 +143,7 @@ def provenance():
     h = hashlib.sha1()
     for name in CORE_FILES:
         try:
-            h.update((here / f"{name}.py").read_bytes())
+            h.update((here / name).read_bytes())
         except OSError:
             pass   # an installed copy without that source: hash what there is
     try:

@@ -26,8 +26,8 @@ import pandas as pd
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "src"))
 
 from sphsolver.numerics.options import VISCOUS  # noqa: E402
-from sphsolver.scenes.mixer import build_mixer  # noqa: E402
 from sphsolver.numerics.simulation import Simulation, SimulationDiverged, SolverOptions  # noqa: E402
+from sphsolver.scenes.mixer import build_mixer  # noqa: E402
 
 BASE = dict(re=3.94, sc=1000.0, beta_t=0.25, shifting=0.05, particles=800, scheme="recoupled")
 RE = [0.01, 0.1, 1.0, 3.94, 100.0, 500.0]

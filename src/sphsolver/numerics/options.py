@@ -3,7 +3,7 @@
 No Numba here, so that the command line, the workflow and the config checks
 can read the defaults and the allowed values without compiling anything.
 Each study says where it departs from these defaults, and why
-(``sphsolver.studies.mixer.SOLVER``, ``sphsolver.studies.spheric6.SOLVER``).
+(``sphsolver.studies.mixer.DEFAULTS``, ``sphsolver.studies.spheric6.SOLVER``).
 """
 
 from dataclasses import dataclass, fields

@@ -52,8 +52,8 @@ from ..numerics.soundspeed import SoundSpeed, sound_speed
 from .geometry import TwinCircles, fill_lattice, polygon_area
 from .scene import H_OVER_DX, Body, Scene, resolution_builder
 from .scenefile import (DEFAULT_PHYSICS, SceneError, body_motion, body_reach, body_shape,
-                         chamber_shape, check_geometry, check_schema, check_types,
-                         initial_concentration, omega_factors, read_scene_file, with_defaults)
+                        chamber_shape, check_geometry, check_schema, check_types,
+                        initial_concentration, omega_factors, read_scene_file, with_defaults)
 
 GEOMETRIES = ("circular", "twin")
 ROTATIONS = ("co", "counter")

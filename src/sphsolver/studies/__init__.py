@@ -4,8 +4,14 @@
 * :mod:`.spheric6`: SPHERIC test 6, the moving square, against the benchmark's
   reference (paper section 6).
 * :mod:`.validation`: the analytical flows that prove the solver right.
+* :mod:`.driver`: the run loop they share (samples, progress, checkpoints,
+  resume, Ctrl-C, the watchdog's diagnosis, atomic NetCDF).
+* :mod:`.sweep` and ``mixer_axes.yaml``: the mixer study's sweep axes, case
+  names and checks.
+* :mod:`.spheric6_error` and :mod:`.potential_flow`: where test 6's error
+  comes from, against potential flow.
 
-The solver layers below (kernel, neighbours, operators, schemes, boundaries,
-simulation) know nothing of these; the command line (:mod:`sphsolver.cli`) and
+The layers below (:mod:`sphsolver.numerics`, :mod:`sphsolver.scenes`) know
+nothing of these; the command line (:mod:`sphsolver.cli`) and
 the Snakemake workflow call them.
 """

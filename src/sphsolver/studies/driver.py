@@ -62,7 +62,7 @@ class Run:
     advance(sim, k, target): bring sim to the target (default ``sim.run_until``).
     progress_every: a progress line each time this fraction of the targets is
     passed (0: none), and at the first sample after progress_minutes without
-    one (a 15-revolution run at Re 0.01 takes ~20 min per 5 %).
+    one (0: no such lines; a 15-revolution run at Re 0.01 takes ~20 min per 5 %).
     describe(sample) -> str: the study's part of the line.
     checkpoint: path of the checkpoint file (None: no checkpoints, no resume).
     state: an object with ``to_arrays()`` and ``from_arrays(d)`` holding what
@@ -108,7 +108,8 @@ class Run:
                     for key, value in self.measure(sim, k).items():
                         series.setdefault(key, []).append(value)
                     frac = (k + 1) / n
-                    late = time.time() - last_report > 60.0 * self.progress_minutes
+                    late = bool(self.progress_minutes) and \
+                        time.time() - last_report > 60.0 * self.progress_minutes
                     if self.progress_every and (frac >= next_report or k == n - 1 or late):
                         self._report(k, n, frac, series, t_start, steps0, done0)
                         last_report = time.time()
