@@ -1,0 +1,76 @@
+"""Issue 14 diagnostic: is the discrete viscous term divergence-free next to the square?
+
+In incompressible flow div (nu lap u) = nu lap (div u) = 0.  This script runs
+SPHERIC test 6 (re-coupled, Fickian shifting, c0 = 40, wall clearance 0.25 dx)
+to a time t and takes, as the re-coupled step does (boundary velocities by the
+no-slip rule for V^n and for V*), D = [div V* - div V^n] / (dt nu): the
+divergence of the corrected Laplacian of u that a predictor step adds.  It
+prints the mean and RMS of D by region (the square's faces, the layer 1.5-4 dx
+from it, the bulk) from ONE snapshot: single snapshots are noisy (a face holds
+13-28 particles), so compare time averages before concluding.
+
+    python workflow/scripts/viscous_divergence.py --particles 10000 --t 2 --re 50
+"""
+
+import argparse
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "src"))
+
+from sphsolver.numerics import schemes  # noqa: E402
+from sphsolver.numerics.simulation import Simulation, SolverOptions  # noqa: E402
+from sphsolver.scenes.moving_square import moving_square  # noqa: E402
+
+
+def divergence_of_viscous_increment(sim, dt=1e-4):
+    """D_i (fluid particles) as the re-coupled step sees it, and the step context."""
+    s, nf = sim.s, sim.nf
+    ctx = sim._context()
+    u, v = s.u.copy(), s.v.copy()
+    schemes._boundary_velocity(ctx, u, v)
+    _, laps, _, _ = schemes._grad_lap(ctx, s, np.stack((u, v, s.p)), ())
+    us, vs = u.copy(), v.copy()
+    us[:nf] += dt * ctx.nu * laps[0]
+    vs[:nf] += dt * ctx.nu * laps[1]
+    schemes._boundary_velocity(ctx, us, vs)
+    d = schemes._divergence(ctx, us, vs) - schemes._divergence(ctx, u, v)
+    return d / (dt * ctx.nu), ctx
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--particles", type=int, default=10000)
+    ap.add_argument("--t", type=float, default=2.0, help="time of the snapshot [s]")
+    ap.add_argument("--re", type=float, default=50.0)
+    a = ap.parse_args(argv)
+    sc = moving_square(re=a.re, particles=a.particles, c0=40.0, t_end=10.0)
+    sim = Simulation(sc, SolverOptions(scheme="recoupled", beta_t=0.25, shifting=0.05,
+                                       shifting_form="fickian", fickian_a=2.0,
+                                       wall_clearance=0.25))
+    sim.run_until(a.t)
+    D, ctx = divergence_of_viscous_increment(sim)
+    nf = sim.nf
+    x, y, V = sim.s.x[:nf], sim.s.y[:nf], ctx.V[:nf]
+    square = next(b for b in sc.bodies if b.name == "square")
+    cx, cy = square.motion.state(sim.t)[:2]
+    qx, qy = np.abs(x - cx) - 0.5, np.abs(y - cy) - 0.5
+    dist = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
+    near = dist < 1.5 * sc.dx
+    regions = [("front face", near & (x > cx) & (qy < 0)),
+               ("rear face", near & (x < cx) & (qy < 0)),
+               ("sides", near & (qx < 0)),
+               ("1.5-4 dx from the square", (dist >= 1.5 * sc.dx) & (dist < 4 * sc.dx)),
+               ("bulk (> 0.5 from every wall)",
+                (dist > 0.5) & (x > 0.5) & (x < 9.5) & (y > 0.5) & (y < 4.5))]
+    print(f"Re {a.re:g}, {nf} fluid particles, dx = {sc.dx:.4f}, t = {sim.t:.3f} s")
+    print("| region | particles | mean D | RMS D | nu sum D V |\n|---|---|---|---|---|")
+    for name, m in regions:
+        print(f"| {name} | {m.sum()} | {D[m].mean():+.1f} | {np.sqrt(np.mean(D[m] ** 2)):.1f} "
+              f"| {ctx.nu * np.sum(D[m] * V[m]):+.4f} |")
+
+
+if __name__ == "__main__":
+    main()
