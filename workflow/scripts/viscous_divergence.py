@@ -6,10 +6,12 @@ to a time t and takes, as the re-coupled step does (boundary velocities by the
 no-slip rule for V^n and for V*), D = [div V* - div V^n] / (dt nu): the
 divergence of the corrected Laplacian of u that a predictor step adds.  It
 prints the mean and RMS of D by region (the square's faces, the layer 1.5-4 dx
-from it, the bulk) from ONE snapshot: single snapshots are noisy (a face holds
-13-28 particles), so compare time averages before concluding.
+from it, the bulk), from one snapshot or, with --until, averaged over
+snapshots every --every s up to that time (a face holds only 6-28 particles,
+so single snapshots are noisy).
 
     python workflow/scripts/viscous_divergence.py --particles 10000 --t 2 --re 50
+    python workflow/scripts/viscous_divergence.py --particles 10000 --t 2 --until 4
 """
 
 import argparse
@@ -45,31 +47,41 @@ def main(argv=None):
     ap.add_argument("--particles", type=int, default=10000)
     ap.add_argument("--t", type=float, default=2.0, help="time of the snapshot [s]")
     ap.add_argument("--re", type=float, default=50.0)
+    ap.add_argument("--until", type=float, default=None, help="average up to this time [s]")
+    ap.add_argument("--every", type=float, default=0.2, help="between snapshots [s]")
     a = ap.parse_args(argv)
     sc = moving_square(re=a.re, particles=a.particles, c0=40.0, t_end=10.0)
     sim = Simulation(sc, SolverOptions(scheme="recoupled", beta_t=0.25, shifting=0.05,
                                        shifting_form="fickian", fickian_a=2.0,
                                        wall_clearance=0.25))
-    sim.run_until(a.t)
-    D, ctx = divergence_of_viscous_increment(sim)
-    nf = sim.nf
-    x, y, V = sim.s.x[:nf], sim.s.y[:nf], ctx.V[:nf]
-    square = next(b for b in sc.bodies if b.name == "square")
-    cx, cy = square.motion.state(sim.t)[:2]
-    qx, qy = np.abs(x - cx) - 0.5, np.abs(y - cy) - 0.5
-    dist = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
-    near = dist < 1.5 * sc.dx
-    regions = [("front face", near & (x > cx) & (qy < 0)),
-               ("rear face", near & (x < cx) & (qy < 0)),
-               ("sides", near & (qx < 0)),
-               ("1.5-4 dx from the square", (dist >= 1.5 * sc.dx) & (dist < 4 * sc.dx)),
-               ("bulk (> 0.5 from every wall)",
-                (dist > 0.5) & (x > 0.5) & (x < 9.5) & (y > 0.5) & (y < 4.5))]
-    print(f"Re {a.re:g}, {nf} fluid particles, dx = {sc.dx:.4f}, t = {sim.t:.3f} s")
+    times = [a.t] if a.until is None else list(np.arange(a.t, a.until + 1e-9, a.every))
+    rows = {}
+    for tk in times:
+        sim.run_until(tk)
+        D, ctx = divergence_of_viscous_increment(sim)
+        nf = sim.nf
+        x, y, V = sim.s.x[:nf], sim.s.y[:nf], ctx.V[:nf]
+        square = next(b for b in sc.bodies if b.name == "square")
+        cx, cy = square.motion.state(sim.t)[:2]
+        qx, qy = np.abs(x - cx) - 0.5, np.abs(y - cy) - 0.5
+        dist = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
+        near = dist < 1.5 * sc.dx
+        regions = [("front face", near & (x > cx) & (qy < 0)),
+                   ("rear face", near & (x < cx) & (qy < 0)),
+                   ("sides", near & (qx < 0)),
+                   ("1.5-4 dx from the square", (dist >= 1.5 * sc.dx) & (dist < 4 * sc.dx)),
+                   ("bulk (> 0.5 from every wall)",
+                    (dist > 0.5) & (x > 0.5) & (x < 9.5) & (y > 0.5) & (y < 4.5))]
+        for name, m in regions:
+            rows.setdefault(name, []).append((m.sum(), D[m].mean(), np.mean(D[m] ** 2),
+                                              ctx.nu * np.sum(D[m] * V[m])))
+    when = f"t = {times[0]:.3f} s" if len(times) == 1 else \
+        f"mean of {len(times)} snapshots, t = {times[0]:g}-{times[-1]:g} s"
+    print(f"Re {a.re:g}, {sim.nf} fluid particles, dx = {sc.dx:.4f}, {when}")
     print("| region | particles | mean D | RMS D | nu sum D V |\n|---|---|---|---|---|")
-    for name, m in regions:
-        print(f"| {name} | {m.sum()} | {D[m].mean():+.1f} | {np.sqrt(np.mean(D[m] ** 2)):.1f} "
-              f"| {ctx.nu * np.sum(D[m] * V[m]):+.4f} |")
+    for name, r in rows.items():
+        n, mean, ms, s = np.mean(np.array(r), axis=0)
+        print(f"| {name} | {n:.0f} | {mean:+.1f} | {np.sqrt(ms):.1f} | {s:+.4f} |")
 
 
 if __name__ == "__main__":
