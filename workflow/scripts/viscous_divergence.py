@@ -25,6 +25,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "src"))
 from sphsolver.numerics import schemes  # noqa: E402
 from sphsolver.numerics.simulation import Simulation, SolverOptions  # noqa: E402
 from sphsolver.scenes.moving_square import moving_square  # noqa: E402
+from sphsolver.studies.spheric6 import SOLVER  # noqa: E402
 
 
 def divergence_of_viscous_increment(sim, dt=1e-4):
@@ -51,9 +52,8 @@ def main(argv=None):
     ap.add_argument("--every", type=float, default=0.2, help="between snapshots [s]")
     a = ap.parse_args(argv)
     sc = moving_square(re=a.re, particles=a.particles, c0=40.0, t_end=10.0)
-    sim = Simulation(sc, SolverOptions(scheme="recoupled", beta_t=0.25, shifting=0.05,
-                                       shifting_form="fickian", fickian_a=2.0,
-                                       wall_clearance=0.25))
+    numerics = {k: v for k, v in SOLVER.items() if k != "c0"}   # the study's, c0 above
+    sim = Simulation(sc, SolverOptions(scheme="recoupled", wall_clearance=0.25, **numerics))
     times = [a.t] if a.until is None else list(np.arange(a.t, a.until + 1e-9, a.every))
     rows = {}
     for tk in times:
