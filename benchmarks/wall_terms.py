@@ -9,6 +9,7 @@ settings and one option changed at a time:
   wall_clearance=0.25 the no-penetration limit on
   density_diffusion   delta-SPH, delta = 0.1
   bulk_viscosity=3    the bulk stress zeta div V (acoustic damper), zeta / rho0 = 3
+  acoustic_damping=0.5 the damper of the box's longest sound waves (numerics.acoustic)
   viscous_wall_pressure the wall pressure with mu lap u . n (boundaries.boundary_pressure)
 
 and one evaluation of the force on the square by the surface integral
@@ -35,6 +36,7 @@ VARIANTS = {"default": {}, "condition_limit=inf": {"condition_limit": float("inf
             "wall_clearance=0.25": {"wall_clearance": 0.25},
             "density_diffusion=0.1": {"density_diffusion": 0.1},
             "bulk_viscosity=3": {"bulk_viscosity": 3.0},
+            "acoustic_damping=0.5": {"acoustic_damping": 0.5},
             "viscous_wall_pressure": {"viscous_wall_pressure": True}}
 
 

@@ -141,7 +141,9 @@ properties:
       both schemes at Re 50, 100 and 150 into results/validation/): fluid
       particles, sound speed c0, the no-penetration wall clearance / dx, the
       bulk viscosity zeta / rho0 (0: off; 3 damps the box's sound, README
-      "bulk viscosity as an acoustic damper") and the end time.
+      "bulk viscosity as an acoustic damper"), the damping ratio of the box's
+      longest sound waves (0: off; README "damping the box's sound") and the
+      end time.
     type: object
     additionalProperties: false
     properties:
@@ -149,13 +151,15 @@ properties:
       c0: {type: number, exclusiveMinimum: 1}
       wall_clearance: {type: number, minimum: 0, exclusiveMaximum: 0.5}
       bulk_viscosity: {type: number, minimum: 0}
+      acoustic_damping: {type: number, minimum: 0, maximum: 2}
       t_end: {type: number, exclusiveMinimum: 0}
-    required: [particles, c0, wall_clearance, bulk_viscosity, t_end]
+    required: [particles, c0, wall_clearance, bulk_viscosity, acoustic_damping, t_end]
     default:
       particles: 40000
       c0: 40.0
       wall_clearance: 0.25
       bulk_viscosity: 3.0
+      acoustic_damping: 0.5
       t_end: 8.0
 
   stability_steps:

@@ -55,11 +55,17 @@ def run_label(ds):
     zeta = float(a.get("option_bulk_viscosity", 0.0))
     return (f"{a['scheme']}, {int(a['n_fluid'])} particles, c0 = {a['c0']:g}, "
             f"{_shifting_label(a)} shifting" + (f", zeta/rho0 = {zeta:g}" if zeta else "")
+            + (f", acoustic damping {_acoustic(a):g}" if _acoustic(a) else "")
             + (f", beta_t = {float(a['option_beta_t']):g}"
                if float(a.get("option_beta_t", 0.25)) != 0.25 else "")
             + (", viscous wall pressure" if _viscous_wall_pressure(a) else "")
             + (f", {a['pressure_evaluation']} surface pressure"
                if a.get("pressure_evaluation", "shepard") != "shepard" else ""))
+
+
+def _acoustic(attrs):
+    """The damping ratio of the acoustic damper (0: off, and in files from before it)."""
+    return float(attrs.get("option_acoustic_damping", 0.0))
 
 
 def _viscous_wall_pressure(attrs):
@@ -104,6 +110,7 @@ def table_rows(runs, refs, s6):
                    beta_t=float(a.get("option_beta_t", a.get("beta_t", float("nan")))),
                    watchdog=float(a.get("option_max_density_error", 0.05)),
                    bulk_viscosity=float(a.get("option_bulk_viscosity", 0.0)),
+                   acoustic_damping=_acoustic(a),
                    wall_pressure=_wall_pressure(a),
                    wall_clearance=float(a.get("option_wall_clearance", 0.0)),
                    status=_short_status(a.get("status", "")),
@@ -120,7 +127,7 @@ def table_rows(runs, refs, s6):
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
         rows.append(row)
     rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["beta_t"],
-                             r["bulk_viscosity"],
+                             r["bulk_viscosity"], r["acoustic_damping"],
                              r["watchdog"], r["shifting_form"], r["wall_pressure"],
                              r["wall_clearance"]))
     return rows
@@ -129,6 +136,7 @@ def table_rows(runs, refs, s6):
 COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "particles", "{:d}"),
            ("c0", "c0", "{:g}"), ("beta_t", "beta_t", "{:g}"),
            ("bulk_viscosity", "zeta/rho0", "{:g}"),
+           ("acoustic_damping", "acoustic damping", "{:g}"),
            ("watchdog", "watchdog", "{:g}"),
            ("shifting_form", "shifting", "{}"), ("wall_pressure", "wall pressure", "{}"),
            ("wall_clearance", "wall clearance [dx]", "{:g}"),
@@ -151,7 +159,8 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
 
 def write_tables(rows, refs, s6, out_dir):
     import csv
-    keys = ["file", "re", "scheme", "particles", "dx", "c0", "beta_t", "bulk_viscosity", "shifting",
+    keys = ["file", "re", "scheme", "particles", "dx", "c0", "beta_t", "bulk_viscosity",
+            "acoustic_damping", "shifting",
             "shifting_form", "wall_pressure", "wall_clearance",
             "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "noise_fast",

@@ -83,6 +83,9 @@ class SolverOptions:
     density_diffusion: float = 0.0     # delta of delta-SPH [MC2009], [AN2010]; 0: off
     bulk_viscosity: float = 0.0        # kinematic bulk viscosity zeta / rho0 (m^2/s), an
     #                                    acoustic damper (schemes._pressure_correction); 0: off
+    acoustic_damping: float = 0.0      # damping ratio xi of the box's longest sound waves
+    #                                    (sphsolver.numerics.acoustic); 0: off
+    acoustic_modes: int = 5            # ... of half-wavelength >= box length / acoustic_modes
     viscous: str = "explicit"          # a key of VISCOUS
     viscous_rtol: float = 1e-10        # implicit: GMRES relative residual
     viscous_theta: float = 1.0         # implicit: 1 backward Euler, 0.5 Crank-Nicolson
@@ -111,6 +114,14 @@ class SolverOptions:
         if not self.bulk_viscosity >= 0.0:
             raise ValueError(f"bulk_viscosity: must be >= 0 (m^2/s, zeta / rho0; 0 switches "
                              f"it off), got {self.bulk_viscosity}")
+        if not 0.0 <= self.acoustic_damping <= 2.0:
+            raise ValueError(f"acoustic_damping: must be in [0, 2] (the damping ratio of the "
+                             f"box's longest sound waves, about 0.5; 0 switches it off), got "
+                             f"{self.acoustic_damping}")
+        if not (float(self.acoustic_modes).is_integer() and self.acoustic_modes >= 1):
+            raise ValueError(f"acoustic_modes: must be a whole number >= 1 (modes along the "
+                             f"box's longer side), got {self.acoustic_modes}")
+        self.acoustic_modes = int(self.acoustic_modes)
         if self.viscous not in VISCOUS:
             raise ValueError(f"viscous: unknown value {self.viscous!r}; allowed: "
                              f"{', '.join(VISCOUS)}")

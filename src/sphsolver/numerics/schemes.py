@@ -371,7 +371,10 @@ def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads, accel=None):
     the step's corrected velocity gradient, carried to the walls by Shepard
     interpolation (zero normal gradient).  Explicit and lagged: stable_dt adds
     dt <= beta_t BULK_LIMIT dx^2 / (zeta / rho0), and the re-coupling term of
-    eq. 24 leaves the bulk stress out.  accel: this step's nu lap V^n for the
+    eq. 24 leaves the bulk stress out.  With the acoustic damper
+    (ctx.acoustic, sphsolver.numerics.acoustic) its pressure q of div V^n,
+    evaluated at every particle's position, joins the gradient in the same way.
+    accel: this step's nu lap V^n for the
     wall pressure (:func:`_boundary_pressure`), or None.
     """
     nf = ctx.nf
@@ -380,14 +383,18 @@ def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads, accel=None):
     rho_full = s.rho.copy()
     rho_full[:nf] = rho_new
     _boundary_pressure(ctx, p_new, rho_full, accel)
-    if ctx.bulk_viscosity > 0.0:
+    p_grad = p_new
+    if ctx.bulk_viscosity > 0.0 or ctx.acoustic is not None:
         div = np.zeros(s.u.size)
         div[:nf] = grads[0][:, 0] + grads[1][:, 1]
+    if ctx.bulk_viscosity > 0.0:
         nl = ctx.nl
         bc.boundary_scalar(nf, div.size - nf, nl.start, nl.j, nl.w, div)
-        gp = _grad(ctx, (p_new - ctx.rho0 * ctx.bulk_viscosity * div)[None, :])[0]
-    else:
-        gp = _grad(ctx, p_new[None, :])[0]
+        p_grad = p_grad - ctx.rho0 * ctx.bulk_viscosity * div
+    if ctx.acoustic is not None:
+        coef = ctx.acoustic.coefficients(ctx.x[:nf], ctx.y[:nf], ctx.V[:nf], div[:nf])
+        p_grad = p_grad + ctx.acoustic.pressure(coef, ctx.x, ctx.y, ctx.rho0)
+    gp = _grad(ctx, p_grad[None, :])[0]
     u_new = us - dt * gp[:, 0] / rho_new
     v_new = vs - dt * gp[:, 1] / rho_new
     return u_new, v_new, rho_new, p_new[:nf], grads[0], grads[1], gp

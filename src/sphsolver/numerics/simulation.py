@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, replace
 import numba as nb
 import numpy as np
 
-from . import neighbours
+from . import acoustic, neighbours
 from . import operators as op
 from . import schemes
 from .boundaries import boundary_scalar, wall_clearance
@@ -80,6 +80,9 @@ class _Context:
     h: float = 0.0                  # kernel support radius
     density_diffusion: float = 0.0  # delta of delta-SPH (schemes.density_diffusion); 0: off
     bulk_viscosity: float = 0.0     # zeta / rho0 (schemes._pressure_correction); 0: off
+    acoustic: object = None         # acoustic.BoxModes of the acoustic damper; None: off
+    x: np.ndarray = None            # positions of all particles (the acoustic damper's modes)
+    y: np.ndarray = None
     implicit_viscous: bool = False  # backward Euler / Crank-Nicolson predictor (viscous)
     viscous_rtol: float = 1e-10     # its GMRES tolerance
     viscous_theta: float = 1.0      # 1: backward Euler, 0.5: Crank-Nicolson
@@ -234,6 +237,12 @@ class Simulation:
         self.h = sc.h
         # the last step's nu lap V, for the wall pressure (SolverOptions.viscous_wall_pressure)
         self.wall_accel = (np.zeros(n), np.zeros(n)) if self.opt.viscous_wall_pressure else None
+        # the box whose sound the acoustic damper damps: the one the fluid fills at t = 0
+        self.acoustic = None
+        if self.opt.acoustic_damping > 0.0:
+            self.acoustic = acoustic.BoxModes.around(sc.fluid_x, sc.fluid_y, sc.dx, sc.c0,
+                                                     self.opt.acoustic_damping,
+                                                     self.opt.acoustic_modes)
         if len(sc.bodies) and np.any(self.bdepth < -1e-12):
             raise ValueError("boundary depth must be >= 0")
 
@@ -338,6 +347,7 @@ class Simulation:
                         p0=sc.p0, convective=self.opt.convective_divergence,
                         h=sc.h, density_diffusion=self.opt.density_diffusion,
                         bulk_viscosity=self.opt.bulk_viscosity,
+                        acoustic=self.acoustic, x=s.x, y=s.y,
                         **self._viscous_context(),
                         viscous_rtol=self.opt.viscous_rtol,
                         viscous_theta=self.opt.viscous_theta,
