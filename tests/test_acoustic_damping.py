@@ -28,23 +28,13 @@ import numpy as np
 import pytest
 
 from sphsolver.numerics.acoustic import BoxModes
-from sphsolver.numerics.simulation import Simulation, SolverOptions
-from sphsolver.scenes.taylor_green import taylor_green
-from test_bulk_viscosity import K, _channel_wave, _periodic_wave
+from sphsolver.numerics.simulation import SolverOptions
+from test_bulk_viscosity import (K, _channel_wave, _periodic_wave, _taylor_green_energy,
+                                 _wave_energy_rate)
 
 
-def _energy_rate(xi, scene, modes=5, t_end=1.0):
-    c0, rho0 = scene.c0, scene.rho0
-    sim = Simulation(scene, SolverOptions(shifting=0.0, acoustic_damping=xi,
-                                          acoustic_modes=modes))
-    times = np.linspace(0.1, t_end, 10)
-    energy = []
-    for t in times:
-        sim.run_until(t)
-        f = sim.fluid()
-        energy.append(np.sum(f["rho"] * (f["u"] ** 2 + f["v"] ** 2)
-                             + f["p"] ** 2 / (rho0 * c0 ** 2)))
-    return -np.polyfit(times, np.log(energy), 1)[0]
+def _energy_rate(xi, scene, modes=5):
+    return _wave_energy_rate(0.0, scene, acoustic_damping=xi, acoustic_modes=modes)
 
 
 def test_projection_on_the_box_modes_is_exact_on_the_lattice():
@@ -60,7 +50,7 @@ def test_projection_on_the_box_modes_is_exact_on_the_lattice():
     k01 = 2 * math.pi / ly
     exact = -rho0 * 2 * xi * c0 * (np.cos(k * x) / k + 0.3 * np.cos(k01 * y) / k01)
     assert np.max(np.abs(q - exact)) < 1e-9 * np.max(np.abs(exact))
-    # (1, 0) and (0, 2) are the slowest and fastest of the modes with k <= 5 pi / 10
+    # (1, 0) and (5, 0) are the slowest and fastest of the modes with k <= 5 pi / 10
     assert modes.slowest == pytest.approx(2 * xi * c0 * k)
     assert modes.fastest == pytest.approx(2 * xi * c0 * math.pi / 2)
 
@@ -94,15 +84,9 @@ def test_damper_leaves_a_wave_beyond_its_modes_alone():
                                                               abs=1e-3)
 
 
-def _taylor_green_energy(xi, t_end=0.2):
-    sim = Simulation(taylor_green(n=24, Re=20.0), SolverOptions(shifting=0.0,
-                                                                 acoustic_damping=xi))
-    sim.run_until(t_end)
-    return sim.diagnostics()["kinetic_energy"]
-
-
 def test_damper_leaves_a_divergence_free_flow_alone():
-    assert _taylor_green_energy(1.0) == pytest.approx(_taylor_green_energy(0.0), rel=1e-3)
+    assert (_taylor_green_energy(0.0, acoustic_damping=1.0)
+            == pytest.approx(_taylor_green_energy(0.0), rel=1e-3))
 
 
 @pytest.mark.parametrize("key, value, message", [

@@ -54,10 +54,12 @@ def _channel_wave(columns=30, c0=10.0, eps=1e-3, rho0=1000.0):
                                fluid_p=eps * rho0 * c0 ** 2 * np.cos(k * sc.fluid_x)), k
 
 
-def _wave_energy_rate(zeta, scene=None, t_end=1.0):
+def _wave_energy_rate(zeta, scene=None, t_end=1.0, **options):
+    """Decay rate of a sound wave's acoustic energy over t in [0.1, t_end] (1/s), no
+    shifting, bulk viscosity zeta / rho0 = zeta and the other SolverOptions given."""
     scene = scene or _periodic_wave()
     c0, rho0 = scene.c0, scene.rho0
-    sim = Simulation(scene, SolverOptions(shifting=0.0, bulk_viscosity=zeta))
+    sim = Simulation(scene, SolverOptions(shifting=0.0, bulk_viscosity=zeta, **options))
     times = np.linspace(0.1, t_end, 10)
     energy = []
     for t in times:
@@ -81,9 +83,9 @@ def test_bulk_viscosity_damps_a_sound_wave_between_walls():
     assert extra == pytest.approx(zeta * k ** 2, rel=0.10)
 
 
-def _taylor_green_energy(zeta, t_end=0.2):
+def _taylor_green_energy(zeta, t_end=0.2, **options):
     sim = Simulation(taylor_green(n=24, Re=20.0), SolverOptions(shifting=0.0,
-                                                                 bulk_viscosity=zeta))
+                                                                 bulk_viscosity=zeta, **options))
     sim.run_until(t_end)
     return sim.diagnostics()["kinetic_energy"]
 

@@ -142,8 +142,9 @@ properties:
       particles, sound speed c0, the no-penetration wall clearance / dx, the
       bulk viscosity zeta / rho0 (0: off; 3 damps the box's sound, README
       "bulk viscosity as an acoustic damper"), the damping ratio of the box's
-      longest sound waves (0: off; README "damping the box's sound") and the
-      end time.
+      longest sound waves (0: off) and how many of them (half-wavelength >= box
+      length / acoustic_modes; README "damping the box's sound"), and the end
+      time.
     type: object
     additionalProperties: false
     properties:
@@ -152,14 +153,17 @@ properties:
       wall_clearance: {type: number, minimum: 0, exclusiveMaximum: 0.5}
       bulk_viscosity: {type: number, minimum: 0}
       acoustic_damping: {type: number, minimum: 0, maximum: 2}
+      acoustic_modes: {type: integer, minimum: 1}
       t_end: {type: number, exclusiveMinimum: 0}
-    required: [particles, c0, wall_clearance, bulk_viscosity, acoustic_damping, t_end]
+    required: [particles, c0, wall_clearance, bulk_viscosity, acoustic_damping, acoustic_modes,
+               t_end]
     default:
       particles: 40000
       c0: 40.0
       wall_clearance: 0.25
       bulk_viscosity: 3.0
       acoustic_damping: 0.5
+      acoustic_modes: 10
       t_end: 8.0
 
   stability_steps:

@@ -153,8 +153,8 @@ rule spheric6_front:
 # c0 = 20 are kept as spheric6_Re*_{scheme}_n20000.nc; the wall clearance of
 # 0.25 dx; the bulk viscosity zeta / rho0 = 3, which damps the box's sound: the
 # set without it is kept as spheric6_Re*_{scheme}_zeta0.nc; the acoustic damper
-# of the box's longest waves, damping ratio 0.5: the set without it is kept as
-# spheric6_Re*_{scheme}_xi0.nc).  About 30 min per
+# of the box's longest waves, damping ratio 0.5, half-wavelengths >= 1 m: the
+# set without it is kept as spheric6_Re*_{scheme}_xi0.nc).  About 30 min per
 # run on one core; the runs checkpoint and resume.
 
 
@@ -180,7 +180,8 @@ rule spheric6_case:
         " --particles {params.v[particles]} --c0 {params.v[c0]}"
         " --wall-clearance {params.v[wall_clearance]}"
         " --option bulk_viscosity={params.v[bulk_viscosity]}"
-        " --option acoustic_damping={params.v[acoustic_damping]} --t-end {params.v[t_end]}"
+        " --option acoustic_damping={params.v[acoustic_damping]}"
+        " --option acoustic_modes={params.v[acoustic_modes]} --t-end {params.v[t_end]}"
         " --checkpoint-minutes {params.checkpoint_minutes} {params.resume}"
         " --threads {threads} --output {output} > {log} 2>&1"
         # a run the watchdog stops (the standard scheme at Re 100 and 150) is a

@@ -31,7 +31,9 @@ velocity untouched, so the incompressible flow is not damped; what it does
 touch is the weakly compressible flow's own div V = -(1/rho) D rho / Dt,
 O(Ma^2), whose effect on C_D is measured (README, "SPHERIC test 6: damping
 the box's sound").  Only modes of half-wavelength >= Lmax / modes are
-damped (k_max = pi modes / Lmax), so q is smooth on the scale of the body.
+damped (k_max = pi modes / Lmax): with the default 10, 47 modes of the
+SPHERIC box up to 20 Hz at c0 = 40, none shorter than the square (5 modes:
+14, up to 10 Hz; C_D noise at Re 100 0.151 with 5, 0.131 with 10).
 The force on a body (sphsolver.numerics.forces) takes p, without q.
 
 Measured (tests/test_acoustic_damping.py): a standing wave of k h = 0.52
@@ -40,9 +42,9 @@ loses energy at 0.990 (periodic box) and 0.952 (between no-slip walls) of
 at xi = 1.
 
 This is the Rayleigh damping of a structure's lowest modes, applied to the
-acoustic modes of the enclosure [LL1987, section 79] for their rate and
-[Helmholtz decomposition] for the compressive part; not a published WCSPH
-term, this project's addition.
+acoustic modes of the enclosure [LL1987, section 79], with the compressive
+part of the velocity taken by the Helmholtz decomposition; not a published
+WCSPH term: this project's addition.
 """
 
 import math

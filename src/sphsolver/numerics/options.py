@@ -85,7 +85,7 @@ class SolverOptions:
     #                                    acoustic damper (schemes._pressure_correction); 0: off
     acoustic_damping: float = 0.0      # damping ratio xi of the box's longest sound waves
     #                                    (sphsolver.numerics.acoustic); 0: off
-    acoustic_modes: int = 5            # ... of half-wavelength >= box length / acoustic_modes
+    acoustic_modes: int = 10           # ... of half-wavelength >= box length / acoustic_modes
     viscous: str = "explicit"          # a key of VISCOUS
     viscous_rtol: float = 1e-10        # implicit: GMRES relative residual
     viscous_theta: float = 1.0         # implicit: 1 backward Euler, 0.5 Crank-Nicolson
