@@ -175,3 +175,17 @@ def test_report_script_uses_the_shipped_reference(tmp_path):
                        capture_output=True, text=True, timeout=300, cwd=root)
     assert r.returncode == 0, r.stderr
     assert "| 50 | recoupled |" in (tmp_path / "spheric6_table.md").read_text()
+
+
+def test_box_mode_share_of_the_noise():
+    """Two sines, one at the box's fundamental f1 = 2 Hz and one at 20 Hz: the moving
+    average (51 samples, W = 0.51 s) leaves (1 - sinc(f W)) of each, so the share is
+    that of their residual powers; the Hann window's leakage outside f1 +- 35 % is
+    below 0.5 %."""
+    t = np.arange(0.0, 8.0, 0.01) + 0.005
+    a, b = 0.2, 0.1
+    cd = 2.0 + a * np.sin(2 * np.pi * 2.0 * t) + b * np.sin(2 * np.pi * 20.0 * t)
+    ra, rb = a * (1 - np.sinc(2.0 * 0.51)), b * (1 - np.sinc(20.0 * 0.51))
+    share = s6.box_mode_share(t, cd, 2.0)
+    assert share == pytest.approx(ra ** 2 / (ra ** 2 + rb ** 2), abs=0.005)
+    assert s6.box_mode_share(t, cd, 5.0) < 0.01

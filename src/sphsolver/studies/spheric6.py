@@ -138,6 +138,21 @@ def noise(t, f, window=WINDOW, width=NOISE_WIDTH):
     return float(np.sqrt(np.mean(r[w] ** 2)))
 
 
+def box_mode_share(t, f, f1, window=WINDOW, width=NOISE_WIDTH, half_band=0.35):
+    """Share of the noise's power (noise() with this width) within f1 (1 +- half_band):
+    the box's fundamental sound mode, f1 = c0 / (2 box length) (Hann-windowed periodogram
+    on the samples' median spacing)."""
+    t = np.asarray(t, float)
+    r = np.asarray(f, float) - moving_average(t, f, width)
+    w = (t >= window[0]) & (t <= window[1])
+    r = r[w] - np.mean(r[w])
+    dt = float(np.median(np.diff(t[w])))
+    power = np.abs(np.fft.rfft(r * np.hanning(r.size))) ** 2
+    freq = np.fft.rfftfreq(r.size, dt)
+    line = np.abs(freq - f1) <= half_band * f1
+    return float(power[line].sum() / power.sum())
+
+
 def mad_percent(t, cd, ref, window=WINDOW, smooth_reference=True, key="cd"):
     """Mean |C_D - C_D,ref| over the window / mean C_D,ref, in %."""
     tr = ref["t"]
@@ -170,6 +185,9 @@ def metrics(ds, ref, window=WINDOW):
                mean_cd=float(np.mean(ds["cd"].values[w])),
                mean_cd_reference=float(np.mean(ref["cd"][(ref["t"] >= window[0])
                                                          & (ref["t"] <= window[1])])))
+    if "c0" in ds.attrs and "box_x" in ds.attrs:   # a run file (not a bare test Dataset)
+        out["noise_box_mode_share"] = box_mode_share(
+            t, ds["cd"].values, float(ds.attrs["c0"]) / (2.0 * float(ds.attrs["box_x"])), window)
     wv = (ref["t"] >= window[0]) & (ref["t"] <= window[1])
     for part in ("viscous", "pressure"):   # each part's mean on the reference's times
         sim_part = np.interp(ref["t"][wv], t, ds[f"cd_{part}"].values)
