@@ -111,6 +111,7 @@ def table_rows(runs, refs, s6):
                    watchdog=float(a.get("option_max_density_error", 0.05)),
                    bulk_viscosity=float(a.get("option_bulk_viscosity", 0.0)),
                    acoustic_damping=_acoustic(a),
+                   acoustic_modes=int(a.get("option_acoustic_modes", 0)) if _acoustic(a) else 0,
                    wall_pressure=_wall_pressure(a),
                    wall_clearance=float(a.get("option_wall_clearance", 0.0)),
                    status=_short_status(a.get("status", "")),
@@ -127,7 +128,7 @@ def table_rows(runs, refs, s6):
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
         rows.append(row)
     rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["beta_t"],
-                             r["bulk_viscosity"], r["acoustic_damping"],
+                             r["bulk_viscosity"], r["acoustic_damping"], r["acoustic_modes"],
                              r["watchdog"], r["shifting_form"], r["wall_pressure"],
                              r["wall_clearance"]))
     return rows
@@ -137,6 +138,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
            ("c0", "c0", "{:g}"), ("beta_t", "beta_t", "{:g}"),
            ("bulk_viscosity", "zeta/rho0", "{:g}"),
            ("acoustic_damping", "acoustic damping", "{:g}"),
+           ("acoustic_modes", "acoustic modes", "{:d}"),
            ("watchdog", "watchdog", "{:g}"),
            ("shifting_form", "shifting", "{}"), ("wall_pressure", "wall pressure", "{}"),
            ("wall_clearance", "wall clearance [dx]", "{:g}"),
@@ -161,7 +163,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
 def write_tables(rows, refs, s6, out_dir):
     import csv
     keys = ["file", "re", "scheme", "particles", "dx", "c0", "beta_t", "bulk_viscosity",
-            "acoustic_damping", "shifting",
+            "acoustic_damping", "acoustic_modes", "shifting",
             "shifting_form", "wall_pressure", "wall_clearance",
             "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "noise_fast",

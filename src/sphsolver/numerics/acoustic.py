@@ -33,7 +33,7 @@ O(Ma^2), whose effect on C_D is measured (README, "SPHERIC test 6: damping
 the box's sound").  Only modes of half-wavelength >= Lmax / modes are
 damped (k_max = pi modes / Lmax): with the default 10, 47 modes of the
 SPHERIC box up to 20 Hz at c0 = 40, none shorter than the square (5 modes:
-14, up to 10 Hz; C_D noise at Re 100 0.151 with 5, 0.131 with 10).
+14, up to 10 Hz; C_D noise at Re 100 0.151 with 5, 0.130 with 10).
 The force on a body (sphsolver.numerics.forces) takes p, without q.
 
 Measured (tests/test_acoustic_damping.py): a standing wave of k h = 0.52
