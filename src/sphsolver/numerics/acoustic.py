@@ -113,8 +113,9 @@ class BoxModes:
                              f"{lx} x {ly}")
         self.x0, self.y0, self.lx, self.ly = float(x0), float(y0), float(lx), float(ly)
         kmax = math.pi * modes / max(lx, ly)
-        self.kx = math.pi * np.arange(int(modes * lx / max(lx, ly)) + 1) / lx
-        self.ky = math.pi * np.arange(int(modes * ly / max(lx, ly)) + 1) / ly
+        self.dkx, self.dky = math.pi / lx, math.pi / ly   # the modes' wavenumber steps
+        self.kx = self.dkx * np.arange(int(modes * lx / max(lx, ly)) + 1)
+        self.ky = self.dky * np.arange(int(modes * ly / max(lx, ly)) + 1)
         k2 = self.kx[:, None] ** 2 + self.ky[None, :] ** 2
         keep = (k2 > 0.0) & (k2 <= kmax ** 2 * (1 + 1e-12))
         eps_x = np.where(np.arange(self.kx.size) == 0, 1.0, 2.0)
@@ -138,12 +139,9 @@ class BoxModes:
         """<div V, phi_mn> over the fluid times the gains: q = rho0 sum c_mn phi_mn."""
         w = np.ascontiguousarray(V * div)
         return self.gain * _project(np.ascontiguousarray(xf), np.ascontiguousarray(yf), w,
-                                    self.x0, self.y0, self.kx[1] if self.kx.size > 1 else 0.0,
-                                    self.ky[1] if self.ky.size > 1 else 0.0,
+                                    self.x0, self.y0, self.dkx, self.dky,
                                     self.kx.size, self.ky.size)
 
     def pressure(self, coef, x, y, rho0):
         """q = rho0 sum_mn gamma_mn Phi_mn phi_mn at the points (x, y)."""
-        return rho0 * _evaluate(x, y, self.x0, self.y0,
-                                self.kx[1] if self.kx.size > 1 else 0.0,
-                                self.ky[1] if self.ky.size > 1 else 0.0, coef)
+        return rho0 * _evaluate(x, y, self.x0, self.y0, self.dkx, self.dky, coef)

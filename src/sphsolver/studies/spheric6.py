@@ -130,23 +130,26 @@ def moving_average(t, f, width=SMOOTH):
     return out
 
 
-def noise(t, f, window=WINDOW, width=NOISE_WIDTH):
-    """RMS of (f - its centred moving average of the given width) over the window."""
+def _residual(t, f, window, width):
+    """f - its centred moving average of the given width, over the window: (t, r)."""
     t = np.asarray(t, float)
     r = np.asarray(f, float) - moving_average(t, f, width)
     w = (t >= window[0]) & (t <= window[1])
-    return float(np.sqrt(np.mean(r[w] ** 2)))
+    return t[w], r[w]
+
+
+def noise(t, f, window=WINDOW, width=NOISE_WIDTH):
+    """RMS of (f - its centred moving average of the given width) over the window."""
+    return float(np.sqrt(np.mean(_residual(t, f, window, width)[1] ** 2)))
 
 
 def box_mode_share(t, f, f1, window=WINDOW, width=NOISE_WIDTH, half_band=0.35):
     """Share of the noise's power (noise() with this width) within f1 (1 +- half_band):
     the box's fundamental sound mode, f1 = c0 / (2 box length) (Hann-windowed periodogram
     on the samples' median spacing)."""
-    t = np.asarray(t, float)
-    r = np.asarray(f, float) - moving_average(t, f, width)
-    w = (t >= window[0]) & (t <= window[1])
-    r = r[w] - np.mean(r[w])
-    dt = float(np.median(np.diff(t[w])))
+    t, r = _residual(t, f, window, width)
+    r = r - np.mean(r)
+    dt = float(np.median(np.diff(t)))
     power = np.abs(np.fft.rfft(r * np.hanning(r.size))) ** 2
     freq = np.fft.rfftfreq(r.size, dt)
     line = np.abs(freq - f1) <= half_band * f1
