@@ -46,9 +46,12 @@ def test_projection_on_the_box_modes_is_exact_on_the_lattice():
     assert (modes.x0, modes.y0, modes.lx, modes.ly) == pytest.approx((0.0, 0.0, lx, ly))
     k = math.pi / lx
     div = np.cos(k * x) + 0.3 * np.cos(2 * math.pi * y / ly)   # modes (1, 0) and (0, 1)
-    q = modes.pressure(modes.coefficients(x, y, np.full(x.size, dx * dx), div), x, y, rho0)
+    # q at points beyond the fluid too (the walls', after the fluid's): only
+    # the first w.size points enter the projection
+    xq, yq = np.append(x, [-0.3 * dx, 4.0]), np.append(y, [1.0, ly + 0.2 * dx])
+    q = modes.pressure(xq, yq, np.full(x.size, dx * dx) * div, rho0)
     k01 = 2 * math.pi / ly
-    exact = -rho0 * 2 * xi * c0 * (np.cos(k * x) / k + 0.3 * np.cos(k01 * y) / k01)
+    exact = -rho0 * 2 * xi * c0 * (np.cos(k * xq) / k + 0.3 * np.cos(k01 * yq) / k01)
     assert np.max(np.abs(q - exact)) < 1e-9 * np.max(np.abs(exact))
     # (1, 0) and (5, 0) are the slowest and fastest of the modes with k <= 5 pi / 10
     assert modes.slowest == pytest.approx(2 * xi * c0 * k)
@@ -61,8 +64,8 @@ def test_mode_shorter_than_the_cut_off_is_not_projected():
     x, y = X.ravel(), Y.ravel()
     modes = BoxModes.around(x, y, dx, 10.0, 0.5, 1)    # only (1, 0) and (0, 1)
     assert modes.n_modes == 2
-    coef = modes.coefficients(x, y, np.full(x.size, dx * dx), np.cos(2 * math.pi * x))
-    assert np.max(np.abs(coef)) < 1e-12
+    q = modes.pressure(x, y, np.full(x.size, dx * dx) * np.cos(2 * math.pi * x), 1.0)
+    assert np.max(np.abs(q)) < 1e-12
 
 
 def test_damper_damps_a_standing_sound_wave_at_its_damping_ratio():

@@ -54,48 +54,52 @@ import numpy as np
 
 
 @nb.njit(cache=True)
-def _cosines(t, k, out):
-    """out[j] = cos(j k t), j = 0 .. out.size - 1, by cos((j + 1) a) = 2 cos a cos(j a) - cos((j - 1) a)."""
-    out[0] = 1.0
-    if out.size > 1:
-        c = math.cos(k * t)
-        out[1] = c
-        for j in range(2, out.size):
-            out[j] = 2.0 * c * out[j - 1] - out[j - 2]
+def _cosine_table(t, t0, k, m):
+    """C[j, i] = cos(j k (t_i - t0)), j < m, by cos((j + 1) a) = 2 cos a cos(j a) - cos((j - 1) a).
+
+    One table per step serves the projection (the fluid's rows) and the
+    evaluation (every particle); mode-major, so that each recurrence step
+    runs over the particles in one vectorisable loop.
+    """
+    n = t.size
+    C = np.empty((m, n))
+    for i in range(n):
+        C[0, i] = 1.0
+    if m > 1:
+        for i in range(n):
+            C[1, i] = math.cos(k * (t[i] - t0))
+        for j in range(2, m):
+            for i in range(n):
+                C[j, i] = 2.0 * C[1, i] * C[j - 1, i] - C[j - 2, i]
+    return C
 
 
 @nb.njit(cache=True)
-def _project(x, y, w, x0, y0, kx, ky, mx, my):
-    """sum_i w_i cos(m kx (x_i - x0)) cos(n ky (y_i - y0)), (mx, my); a fixed order: reproducible."""
-    out = np.zeros((mx, my))
-    cx = np.empty(mx)
-    cy = np.empty(my)
-    for i in range(x.size):
-        _cosines(x[i] - x0, kx, cx)
-        _cosines(y[i] - y0, ky, cy)
-        for a in range(mx):
-            f = w[i] * cx[a]
-            for b in range(my):
-                out[a, b] += f * cy[b]
+def _project(cx, cy, w, nb_of):
+    """sum_i w_i cx[a, i] cy[b, i] over i < w.size (the fluid: the tables' first rows), b < nb_of[a].
+
+    A fixed order of summation: reproducible.
+    """
+    out = np.zeros((cx.shape[0], cy.shape[0]))
+    for i in range(w.size):
+        for a in range(cx.shape[0]):
+            f = w[i] * cx[a, i]
+            for b in range(nb_of[a]):
+                out[a, b] += f * cy[b, i]
     return out
 
 
 @nb.njit(cache=True)
-def _evaluate(x, y, x0, y0, kx, ky, coef):
-    """sum_mn coef_mn cos(m kx (x_i - x0)) cos(n ky (y_i - y0)) at every point."""
-    mx, my = coef.shape
-    out = np.empty(x.size)
-    cx = np.empty(mx)
-    cy = np.empty(my)
-    for i in range(x.size):
-        _cosines(x[i] - x0, kx, cx)
-        _cosines(y[i] - y0, ky, cy)
+def _evaluate(cx, cy, coef, nb_of):
+    """sum_{a, b < nb_of[a]} coef[a, b] cx[a, i] cy[b, i] at every point i."""
+    out = np.empty(cx.shape[1])
+    for i in range(out.size):
         acc = 0.0
-        for a in range(mx):
+        for a in range(cx.shape[0]):
             row = 0.0
-            for b in range(my):
-                row += coef[a, b] * cy[b]
-            acc += cx[a] * row
+            for b in range(nb_of[a]):
+                row += coef[a, b] * cy[b, i]
+            acc += cx[a, i] * row
         out[i] = acc
     return out
 
@@ -125,6 +129,10 @@ class BoxModes:
         # q = rho0 sum gamma Phi phi = sum coef_mn <div, phi_mn> phi_mn
         self.gain = np.where(keep, -rate / np.where(keep, k2 * norm, 1.0), 0.0)
         self.n_modes = int(keep.sum())
+        # the damped modes of row a are b < _nb_of[a] (keep is a quarter disc);
+        # the loops skip the rest, whose gain is zero
+        self._nb_of = np.array([np.flatnonzero(r).max() + 1 if r.any() else 0 for r in keep],
+                               dtype=np.int64)
         self.slowest = float(rate[keep].min()) if self.n_modes else 0.0
         self.fastest = float(rate[keep].max()) if self.n_modes else 0.0
 
@@ -135,13 +143,14 @@ class BoxModes:
         return cls(x0, y0, float(np.max(x)) + dx / 2 - x0, float(np.max(y)) + dx / 2 - y0,
                    c0, ratio, modes)
 
-    def coefficients(self, xf, yf, V, div):
-        """<div V, phi_mn> over the fluid times the gains: q = rho0 sum c_mn phi_mn."""
-        w = np.ascontiguousarray(V * div)
-        return self.gain * _project(np.ascontiguousarray(xf), np.ascontiguousarray(yf), w,
-                                    self.x0, self.y0, self.dkx, self.dky,
-                                    self.kx.size, self.ky.size)
+    def pressure(self, x, y, w, rho0):
+        """q = rho0 sum_mn gamma_mn Phi_mn phi_mn at the points (x, y), of w = V div V.
 
-    def pressure(self, coef, x, y, rho0):
-        """q = rho0 sum_mn gamma_mn Phi_mn phi_mn at the points (x, y)."""
-        return rho0 * _evaluate(x, y, self.x0, self.y0, self.dkx, self.dky, coef)
+        w: V_i div_i of the fluid, the first w.size points.  Per step: one
+        cosine table for all points, the projection <div V, phi_mn> over the
+        fluid's rows, q at every point.
+        """
+        cx = _cosine_table(np.ascontiguousarray(x), self.x0, self.dkx, self.kx.size)
+        cy = _cosine_table(np.ascontiguousarray(y), self.y0, self.dky, self.ky.size)
+        coef = self.gain * _project(cx, cy, np.ascontiguousarray(w), self._nb_of)
+        return rho0 * _evaluate(cx, cy, coef, self._nb_of)

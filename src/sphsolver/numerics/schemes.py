@@ -392,8 +392,7 @@ def _pressure_correction(ctx, s, dt, us, vs, rho_new, grads, accel=None):
         bc.boundary_scalar(nf, div.size - nf, nl.start, nl.j, nl.w, div)
         p_grad = p_grad - ctx.rho0 * ctx.bulk_viscosity * div
     if ctx.acoustic is not None:
-        coef = ctx.acoustic.coefficients(ctx.x[:nf], ctx.y[:nf], ctx.V[:nf], div[:nf])
-        p_grad = p_grad + ctx.acoustic.pressure(coef, ctx.x, ctx.y, ctx.rho0)
+        p_grad = p_grad + ctx.acoustic.pressure(ctx.x, ctx.y, ctx.V[:nf] * div[:nf], ctx.rho0)
     gp = _grad(ctx, p_grad[None, :])[0]
     u_new = us - dt * gp[:, 0] / rho_new
     v_new = vs - dt * gp[:, 1] / rho_new
