@@ -9,7 +9,8 @@ settings and one option changed at a time:
   wall_clearance=0.25 the no-penetration limit on
   density_diffusion   delta-SPH, delta = 0.1
   bulk_viscosity=3    the bulk stress zeta div V (acoustic damper), zeta / rho0 = 3
-  acoustic_damping=0.5 the damper of the box's longest sound waves (numerics.acoustic)
+  acoustic_damping=0.5 the damper of the box's longest sound waves (numerics.acoustic;
+                      10 modes, 47 damped; with 20 modes, 172)
   viscous_wall_pressure the wall pressure with mu lap u . n (boundaries.boundary_pressure)
 
 and one evaluation of the force on the square by the surface integral
@@ -17,7 +18,10 @@ and one evaluation of the force on the square by the surface integral
 Reports us per particle-step (all particles) and the difference to default.
 
     python benchmarks/wall_terms.py [--particles 9604] [--steps 50] [--repeats 5]
+                                    [--variants default acoustic_damping=0.5 ...]
                                     [--out results/benchmarks/wall_terms.json]
+
+default is always timed first: the other rows are differences to it.
 """
 
 import argparse
@@ -37,6 +41,7 @@ VARIANTS = {"default": {}, "condition_limit=inf": {"condition_limit": float("inf
             "density_diffusion=0.1": {"density_diffusion": 0.1},
             "bulk_viscosity=3": {"bulk_viscosity": 3.0},
             "acoustic_damping=0.5": {"acoustic_damping": 0.5},
+            "acoustic_damping=0.5, 20 modes": {"acoustic_damping": 0.5, "acoustic_modes": 20},
             "viscous_wall_pressure": {"viscous_wall_pressure": True}}
 
 
@@ -56,8 +61,14 @@ def main(argv=None):
     ap.add_argument("--particles", type=int, default=9604)
     ap.add_argument("--steps", type=int, default=50)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--variants", nargs="+", default=list(VARIANTS), metavar="NAME",
+                    help="the variants to time (default: all): " + ", ".join(VARIANTS))
     ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "wall_terms.json"))
     a = ap.parse_args(argv)
+    unknown = [v for v in a.variants if v not in VARIANTS]
+    if unknown:
+        ap.error(f"--variants: unknown {', '.join(unknown)}; allowed: {', '.join(VARIANTS)}")
+    variants = ["default"] + [v for v in a.variants if v != "default"]
     import numba
     numba.set_num_threads(1)
     from sphsolver.numerics import forces
@@ -68,7 +79,8 @@ def main(argv=None):
                 shifting_form=SOLVER["shifting_form"], fickian_a=SOLVER["fickian_a"],
                 max_density_error=0.5)
     rows = []
-    for name, change in VARIANTS.items():
+    for name in variants:
+        change = VARIANTS[name]
         sim = Simulation(moving_square(re=100, particles=a.particles, c0=SOLVER["c0"]),
                          SolverOptions(**base, **change))
         for _ in range(100):   # compile; the square starts to move
