@@ -189,3 +189,18 @@ def test_box_mode_share_of_the_noise():
     share = s6.box_mode_share(t, cd, 2.0)
     assert share == pytest.approx(ra ** 2 / (ra ** 2 + rb ** 2), abs=0.005)
     assert s6.box_mode_share(t, cd, 5.0) < 0.01
+
+
+def test_noise_band_shares():
+    """Three sines, at 6, 15 and 30 Hz: the shares are those of their residual powers
+    (1 - sinc(f W)) a, one per band of NOISE_BANDS (0-10, 10-20, 20-40 Hz), none above
+    40 Hz; they sum to 1 (the bands cover the spectrum)."""
+    t = np.arange(0.0, 8.0, 0.01) + 0.005
+    amp = {6.0: 0.1, 15.0: 0.2, 30.0: 0.05}
+    cd = 2.0 + sum(a * np.sin(2 * np.pi * f * t) for f, a in amp.items())
+    res = [(a * (1 - np.sinc(f * 0.51))) ** 2 for f, a in amp.items()]
+    shares = s6.noise_band_shares(t, cd)
+    assert len(shares) == len(s6.noise_share_keys()) == 4
+    assert sum(shares) == pytest.approx(1.0, abs=1e-12)
+    assert shares[:3] == pytest.approx([r / sum(res) for r in res], abs=0.005)
+    assert shares[3] < 0.005

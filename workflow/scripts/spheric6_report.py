@@ -126,6 +126,8 @@ def table_rows(runs, refs, s6):
                 win = (s6.WINDOW[0], t_hi)
                 row.update(s6.metrics(ds, ref, win))
                 row["status"] += f" (metrics over [1.5, {t_hi:.2f}])"
+        if all(k in row for k in s6.noise_share_keys()):   # one cell "a / b / c / d"
+            row["noise_shares"] = " / ".join(f"{row[k]:.2f}" for k in s6.noise_share_keys())
         rows.append(row)
     rows.sort(key=lambda r: (r["re"], r["scheme"], r["particles"], r["c0"], r["beta_t"],
                              r["bulk_viscosity"], r["acoustic_damping"], r["acoustic_modes"],
@@ -147,6 +149,7 @@ COLUMNS = [("re", "Re", "{:g}"), ("scheme", "scheme", "{}"), ("particles", "part
            ("mad_lowpass_percent", "MAD of 0.5 s avg [%]", "{:.1f}"), ("noise", "noise", "{:.3f}"),
            ("noise_fast", "fast noise", "{:.3f}"),
            ("noise_box_mode_share", "noise share at c0 / 20 Hz", "{:.2f}"),
+           ("noise_shares", "noise shares by band [Hz]", "{}"),   # spheric6.NOISE_BANDS
            ("mean_cd", "mean C_D", "{:.3f}"), ("mean_cd_reference", "ref mean", "{:.3f}"),
            ("mad_no_bulk_percent", "MAD without bulk stress [%]", "{:.1f}"),
            ("noise_no_bulk", "noise without bulk stress", "{:.3f}"),
@@ -167,7 +170,7 @@ def write_tables(rows, refs, s6, out_dir):
             "shifting_form", "wall_pressure", "wall_clearance",
             "watchdog", "mad_percent",
             "mad_raw_percent", "mad_lowpass_percent", "mad_pressure_percent", "noise", "noise_fast",
-            "noise_box_mode_share",
+            "noise_box_mode_share", *s6.noise_share_keys(),
             "mean_cd", "mean_cd_reference",
             "mean_cd_pressure", "mean_cd_pressure_reference",
             "mean_cd_viscous", "mean_cd_viscous_reference", "mad_no_bulk_percent",
@@ -184,7 +187,12 @@ def write_tables(rows, refs, s6, out_dir):
              "'vs raw ref' uses the raw records. noise = RMS of (C_D - its 0.5 s centred "
              "moving average) (issue 14's definition); fast noise: the same with a 0.1 s "
              "average (above about 10 Hz). watchdog: the run's bound on |rho/rho0 - 1|. 'MAD of 0.5 s avg': MAD of the 0.5 s moving average of C_D (bias and "
-             "slow drift only). Reference noise by the same measure: "
+             "slow drift only). 'noise shares by band': the shares of the noise's power "
+             "(Hann-windowed periodogram of the 0.01 s samples) in "
+             + ", ".join(f"{a:g}-{b:g}" for a, b in zip(s6.NOISE_BANDS[:-1], s6.NOISE_BANDS[1:]))
+             + f" and above {s6.NOISE_BANDS[-1]:g} Hz (at c0 = 40 the acoustic damper's "
+             "cut-off is 10, 20 and 40 Hz with 5, 10 and 20 modes). "
+             "Reference noise by the same measure: "
              + ", ".join(f"Re {re}: {s6.noise(r['t'], r['cd']):.3f} "
                          f"(fast {s6.noise(r['t'], r['cd'], width=s6.FAST_NOISE_WIDTH):.3f})"
                          for re, r in sorted(refs.items()))

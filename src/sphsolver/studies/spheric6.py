@@ -42,6 +42,8 @@ from .driver import Run, checkpoint_path
 
 WINDOW = (1.5, 8.0)
 SMOOTH = 0.1     # s, moving average of the reference's records (their wiggles are numerical)
+NOISE_BANDS = (0.0, 10.0, 20.0, 40.0)  # Hz, noise_band_shares: the box's sound up to the
+# cut-offs of the acoustic damper with 5, 10 and 20 modes at c0 = 40 (c0 modes / 20 Hz)
 NOISE_WIDTH = 0.5  # s, issue 14's noise: RMS of C_D minus its 0.5 s centred moving average
 FAST_NOISE_WIDTH = SMOOTH  # s, the fast noise (above about 7 Hz; this study's measure until
                            # 2026-12-21, which the README's older noise figures use)
@@ -143,17 +145,33 @@ def noise(t, f, window=WINDOW, width=NOISE_WIDTH):
     return float(np.sqrt(np.mean(_residual(t, f, window, width)[1] ** 2)))
 
 
-def box_mode_share(t, f, f1, window=WINDOW, width=NOISE_WIDTH, half_band=0.35):
-    """Share of the noise's power (noise() with this width) within f1 (1 +- half_band):
-    the box's fundamental sound mode, f1 = c0 / (2 box length) (Hann-windowed periodogram
-    on the samples' median spacing)."""
+def noise_spectrum(t, f, window=WINDOW, width=NOISE_WIDTH):
+    """Hann-windowed periodogram of noise()'s residual on the samples' median spacing: (freq, power)."""
     t, r = _residual(t, f, window, width)
     r = r - np.mean(r)
     dt = float(np.median(np.diff(t)))
-    power = np.abs(np.fft.rfft(r * np.hanning(r.size))) ** 2
-    freq = np.fft.rfftfreq(r.size, dt)
-    line = np.abs(freq - f1) <= half_band * f1
-    return float(power[line].sum() / power.sum())
+    return np.fft.rfftfreq(r.size, dt), np.abs(np.fft.rfft(r * np.hanning(r.size))) ** 2
+
+
+def box_mode_share(t, f, f1, window=WINDOW, width=NOISE_WIDTH, half_band=0.35):
+    """Share of the noise's power (noise() with this width) within f1 (1 +- half_band):
+    the box's fundamental sound mode, f1 = c0 / (2 box length)."""
+    freq, power = noise_spectrum(t, f, window, width)
+    return float(power[np.abs(freq - f1) <= half_band * f1].sum() / power.sum())
+
+
+def noise_share_keys(edges=NOISE_BANDS):
+    """metrics()' names of noise_band_shares: noise_share_0_10hz, ..., noise_share_above_40hz."""
+    return [f"noise_share_{a:g}_{b:g}hz" for a, b in zip(edges[:-1], edges[1:])] + [
+        f"noise_share_above_{edges[-1]:g}hz"]
+
+
+def noise_band_shares(t, f, edges=NOISE_BANDS, window=WINDOW, width=NOISE_WIDTH):
+    """Shares of the noise's power in the bands [edges[i], edges[i + 1]) Hz, the last open."""
+    freq, power = noise_spectrum(t, f, window, width)
+    bounds = list(edges) + [np.inf]
+    return [float(power[(freq >= a) & (freq < b)].sum() / power.sum())
+            for a, b in zip(bounds[:-1], bounds[1:])]
 
 
 def mad_percent(t, cd, ref, window=WINDOW, smooth_reference=True, key="cd"):
@@ -188,6 +206,7 @@ def metrics(ds, ref, window=WINDOW):
                mean_cd=float(np.mean(ds["cd"].values[w])),
                mean_cd_reference=float(np.mean(ref["cd"][(ref["t"] >= window[0])
                                                          & (ref["t"] <= window[1])])))
+    out.update(zip(noise_share_keys(), noise_band_shares(t, ds["cd"].values, window=window)))
     if "c0" in ds.attrs and "box_x" in ds.attrs:   # a run file (not a bare test Dataset)
         out["noise_box_mode_share"] = box_mode_share(
             t, ds["cd"].values, float(ds.attrs["c0"]) / (2.0 * float(ds.attrs["box_x"])), window)
