@@ -113,3 +113,19 @@ def test_readme_states_the_defaults():
     """The README's statements of the mixer defaults match DEFAULTS."""
     assert f"beta_t = {DEFAULTS['beta_t']:g} (eq. 28)" in README
     assert f"{DEFAULTS['particles']:,} particles" in README
+
+
+def test_spheric6_validation_runs_the_study_defaults():
+    """The config's SPHERIC validation set (which Snakemake reads without the package) and
+    spheric6.py's defaults are the study's SOLVER and PARTICLES: a run by hand with no
+    options is a run of the validation set."""
+    from sphsolver.studies import spheric6 as s6
+    v = SCHEMA["properties"]["spheric6_validation"]["default"]
+    assert v["particles"] == s6.PARTICLES
+    for key in ("c0", "wall_clearance", "bulk_viscosity", "acoustic_damping", "acoustic_modes"):
+        assert v[key] == s6.SOLVER[key], key
+    import inspect
+    sig = inspect.signature(s6.run_case).parameters
+    assert sig["particles"].default == s6.PARTICLES
+    assert sig["wall_clearance"].default == s6.SOLVER["wall_clearance"]
+    assert sig["c0"].default == s6.SOLVER["c0"]

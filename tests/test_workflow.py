@@ -801,3 +801,15 @@ def test_low_re_script_reports_cost_ratios_and_pe(tmp_path):
     rev, D = write_synthetic_case(tmp_path / "c.nc", "circular", "co", 3.94, revolutions=5.0)
     assert row["D_rev1"] == pytest.approx(np.interp(1.0, rev, D), rel=1e-12)
     assert (out / "low_re.png").stat().st_size > 0
+
+
+def test_spheric6_script_defaults_are_the_study_defaults():
+    """spheric6.py with no options runs the study's settings (its flags' defaults are
+    SOLVER's, or None: the study's)."""
+    from sphsolver.studies import spheric6 as s6
+    args = load_script("spheric6").build_parser().parse_args(["--output", "x.nc"])
+    for key in ("c0", "beta_t", "shifting", "max_density_error"):
+        assert getattr(args, key) == s6.SOLVER[key], key
+    for key in ("particles", "wall_clearance", "shifting_form", "fickian_a"):
+        assert getattr(args, key) is None, key
+    assert args.option == []

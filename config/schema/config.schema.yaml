@@ -97,9 +97,12 @@ properties:
   spheric6_front:
     description: >
       Speed/accuracy front of SPHERIC test 6 (`snakemake spheric6_front`):
-      Reynolds number, particle counts, schemes, beta_t values, shifting
-      forms (default: the paper's); particle counts above
-      factorial_max_particles run with the first scheme, beta_t and form only.
+      Reynolds number, particle counts, schemes, beta_t values, sound speeds
+      c0, shifting forms (default: the study's fickian); particle counts above
+      factorial_max_particles run with the first scheme, beta_t and form only,
+      at every c0.  physics: the wall clearance, bulk viscosity and acoustic
+      damper (keys of spheric6_validation; default: spheric6_validation's
+      values, a key left out: the study's default).
     type: object
     additionalProperties: false
     properties:
@@ -119,19 +122,34 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 1}
         minItems: 1
         uniqueItems: true
+      c0s:
+        type: array
+        items: {type: number, exclusiveMinimum: 1}
+        minItems: 1
+        uniqueItems: true
       shifting_forms:
         type: array
         items: {type: string, enum: [paper, fickian]}
         minItems: 1
         uniqueItems: true
+      physics:
+        type: object
+        additionalProperties: false
+        properties:
+          wall_clearance: {type: number, minimum: 0, exclusiveMaximum: 0.5}
+          bulk_viscosity: {type: number, minimum: 0}
+          acoustic_damping: {type: number, minimum: 0, maximum: 2}
+          acoustic_modes: {type: integer, minimum: 1}
       factorial_max_particles: {type: integer, minimum: 0}
       t_end: {type: number, exclusiveMinimum: 0}
     required: [re, resolutions, schemes, beta_ts, factorial_max_particles, t_end]
     default:
       re: 100
-      resolutions: [5000, 10000, 20000, 30000, 40000]
+      resolutions: [5000, 10000, 20000, 40000, 80000]
       schemes: [recoupled, standard]
       beta_ts: [0.25, 0.4]
+      c0s: [20.0, 40.0]
+      shifting_forms: [fickian]
       factorial_max_particles: 20000
       t_end: 8.0
 
@@ -159,7 +177,7 @@ properties:
                t_end]
     default:
       particles: 40000
-      c0: 40.0
+      c0: 20.0
       wall_clearance: 0.25
       bulk_viscosity: 3.0
       acoustic_damping: 0.5

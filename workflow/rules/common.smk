@@ -138,18 +138,33 @@ def spheric6_files():
 
 
 def spheric6_front_files():
-    """The SPHERIC test 6 front: resolution x scheme x beta_t x shifting form.
+    """The SPHERIC test 6 front: resolution x scheme x beta_t x c0 x shifting form.
 
-    Above factorial_max_particles only the first scheme, beta_t and form run.
+    Above factorial_max_particles only the first scheme, beta_t and form run,
+    at every c0 (resolution and sound speed are the axes the fine levels keep).
     """
     f = config["spheric6_front"]
-    forms = f.get("shifting_forms", ["paper"])
+    forms = f.get("shifting_forms", ["fickian"])
+    c0s = f.get("c0s", [20.0])
     out = []
-    for n, scheme, bt, form in itertools.product(f["resolutions"], f["schemes"], f["beta_ts"],
-                                                 forms):
+    for n, scheme, bt, c0, form in itertools.product(f["resolutions"], f["schemes"],
+                                                     f["beta_ts"], c0s, forms):
         if n > f["factorial_max_particles"] and (scheme, bt, form) != (
                 f["schemes"][0], f["beta_ts"][0], forms[0]):
             continue
         out.append(f"{RESULTS}/spheric6_front/"
-                   f"spheric6_Re{f['re']:03d}_{scheme}_n{n}_bt{fmt(bt)}_{form}.nc")
+                   f"spheric6_Re{f['re']:03d}_{scheme}_n{n}_bt{fmt(bt)}_c{fmt(c0)}_{form}.nc")
     return out
+
+
+# spheric6.py's flags for a config block's physics options (spheric6_validation,
+# spheric6_front's `physics`); a key left out keeps the study's default
+# (sphsolver.studies.spheric6.SOLVER)
+SPHERIC6_PHYSICS = {"wall_clearance": "--wall-clearance {}",
+                    "bulk_viscosity": "--option bulk_viscosity={}",
+                    "acoustic_damping": "--option acoustic_damping={}",
+                    "acoustic_modes": "--option acoustic_modes={}"}
+
+
+def spheric6_physics_flags(block):
+    return " ".join(flag.format(block[k]) for k, flag in SPHERIC6_PHYSICS.items() if k in block)

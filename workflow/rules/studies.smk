@@ -89,30 +89,37 @@ rule errorbars:
         " > {log} 2>&1"
 
 
-# Speed/accuracy front of SPHERIC test 6: resolution x scheme x beta_t x shifting
-# form at one Re.
+# Speed/accuracy front of SPHERIC test 6: resolution x scheme x beta_t x c0 x
+# shifting form at one Re, with the validation set's physics options (or the
+# front's own `physics`, in the config).
 
 
 rule spheric6_front_case:
     output:
-        f"{RESULTS}/spheric6_front/spheric6_Re{{sre}}_{{scheme}}_n{{n}}_bt{{bt}}_{{form}}.nc",
+        f"{RESULTS}/spheric6_front/spheric6_Re{{sre}}_{{scheme}}_n{{n}}_bt{{bt}}_c{{c0}}_{{form}}.nc",
     log:
-        f"{LOGS}/spheric6_front/spheric6_Re{{sre}}_{{scheme}}_n{{n}}_bt{{bt}}_{{form}}.log",
+        f"{LOGS}/spheric6_front/spheric6_Re{{sre}}_{{scheme}}_n{{n}}_bt{{bt}}_c{{c0}}_{{form}}.log",
     wildcard_constraints:
         sre=r"\d+",
         scheme="|".join(SCHEMES),
         n=r"\d+",
         bt=r"[0-9.]+",
+        c0=r"[0-9.]+",
         form="|".join(SHIFTING_FORMS),
     params:
         t_end=config["spheric6_front"]["t_end"],
+        physics=spheric6_physics_flags(config["spheric6_front"].get(
+            "physics", config["spheric6_validation"])),
+        checkpoint_minutes=config["checkpoint_minutes"],
+        resume=resume_flag,
     conda:
         "../envs/sphsolver.yaml"
     threads: 1
     shell:
         "python workflow/scripts/spheric6.py --re {wildcards.sre} --scheme {wildcards.scheme}"
-        " --particles {wildcards.n} --beta-t {wildcards.bt} --shifting-form {wildcards.form}"
-        " --t-end {params.t_end}"
+        " --particles {wildcards.n} --beta-t {wildcards.bt} --c0 {wildcards.c0}"
+        " --shifting-form {wildcards.form} {params.physics} --t-end {params.t_end}"
+        " --checkpoint-minutes {params.checkpoint_minutes} {params.resume}"
         " --threads {threads} --output {output} > {log} 2>&1"
         # a run the watchdog stops is a point of the front (status attribute)
         " || grep -q 'status diverged' {log}"
@@ -148,14 +155,13 @@ rule spheric6_front:
 
 # SPHERIC benchmark test 6 (moving square), paper section 6: both schemes at the
 # benchmark's three Reynolds numbers, with the settings of config key
-# spheric6_validation (40,000 particles and c0 = 40, where refinement
-# converges: results/spheric6_c0/README.md; the paper's 20,000 particles at
-# c0 = 20 are kept as spheric6_Re*_{scheme}_n20000.nc; the wall clearance of
-# 0.25 dx; the bulk viscosity zeta / rho0 = 3, which damps the box's sound: the
-# set without it is kept as spheric6_Re*_{scheme}_zeta0.nc; the acoustic damper
-# of the box's longest waves, damping ratio 0.5, half-wavelengths >= 1 m: the
-# set without it is kept as spheric6_Re*_{scheme}_xi0.nc).  About 30 min per
-# run on one core; the runs checkpoint and resume.
+# spheric6_validation (the study's defaults, sphsolver.studies.spheric6.SOLVER:
+# 40,000 particles, c0 = 20, the wall clearance of 0.25 dx, the bulk viscosity
+# zeta / rho0 = 3 and the acoustic damper of the box's longest waves; README
+# "SPHERIC test 6").  The folder's earlier sets keep their suffixes (_c40: c0 =
+# 40; _xi0: no acoustic damper; _zeta0: neither damper; _n20000: the paper's
+# 20,000 particles).  About 16 min per run on one core; the runs checkpoint and
+# resume.
 
 
 rule spheric6_case:
@@ -172,16 +178,14 @@ rule spheric6_case:
         "../envs/sphsolver.yaml"
     params:
         v=config["spheric6_validation"],
+        physics=spheric6_physics_flags(config["spheric6_validation"]),
         checkpoint_minutes=config["checkpoint_minutes"],
         resume=resume_flag,
     threads: 1
     shell:
         "python workflow/scripts/spheric6.py --re {wildcards.sre} --scheme {wildcards.scheme}"
-        " --particles {params.v[particles]} --c0 {params.v[c0]}"
-        " --wall-clearance {params.v[wall_clearance]}"
-        " --option bulk_viscosity={params.v[bulk_viscosity]}"
-        " --option acoustic_damping={params.v[acoustic_damping]}"
-        " --option acoustic_modes={params.v[acoustic_modes]} --t-end {params.v[t_end]}"
+        " --particles {params.v[particles]} --c0 {params.v[c0]} {params.physics}"
+        " --t-end {params.v[t_end]}"
         " --checkpoint-minutes {params.checkpoint_minutes} {params.resume}"
         " --threads {threads} --output {output} > {log} 2>&1"
         # a run the watchdog stops (the standard scheme at Re 100 and 150) is a

@@ -17,6 +17,7 @@ and is listed as diverged, with the time at which it stopped.
 """
 
 import argparse
+import itertools
 import re
 from pathlib import Path
 
@@ -68,7 +69,8 @@ def load_spheric6(paths, reference_dir):
             mad, noise = m["mad_percent"], m["noise"]
         rows.append(dict(case=Path(p).stem, n_fluid=int(a["n_fluid"]),
                          n_total=int(a.get("n_total", a["n_fluid"])), scheme=a["scheme"],
-                         beta_t=float(a["beta_t"]), shifting_form=shifting_form_of(a),
+                         beta_t=float(a["beta_t"]), c0=float(a["c0"]),
+                         shifting_form=shifting_form_of(a),
                          value=mad, error=mad, noise=noise,
                          steps=int(a["steps"]), wall_time_s=float(a["wall_time_s"]),
                          status=status))
@@ -125,18 +127,23 @@ def plot(df, png, ylabel, title=""):
     markers = {("recoupled", "paper"): ("o", "x"), ("standard", "paper"): ("s", "+"),
                ("recoupled", "fickian"): ("D", "1"), ("standard", "fickian"): ("^", "2")}
     several = df.shifting_form.nunique() > 1
+    c0s = sorted(set(df.c0)) if "c0" in df else [None]   # SPHERIC: filled at the first c0
     for (scheme, form), (mk, bad_mk) in markers.items():
-        for bt in sorted(set(df.beta_t)):
+        for bt, c0 in itertools.product(sorted(set(df.beta_t)), c0s):
             sub = df[(df.scheme == scheme) & (df.shifting_form == form)
                      & np.isclose(df.beta_t, bt)]
+            if c0 is not None:
+                sub = sub[np.isclose(sub.c0, c0)]
             if not len(sub):
                 continue
             col = colours.get(round(bt, 3), "tab:gray")
-            name = f"{scheme}{f', {form} shifting' if several else ''}, beta_t = {bt:g}"
+            name = (f"{scheme}{f', {form} shifting' if several else ''}, beta_t = {bt:g}"
+                    + (f", c0 = {c0:g}" if len(c0s) > 1 else ""))
+            face = col if c0 in (None, c0s[0]) else "none"
             ok = sub[sub.error.notna()]
             if len(ok):
-                ax.scatter(ok.wall_time_s, ok.error.clip(lower=floor), marker=mk, c=col,
-                           label=name)
+                ax.scatter(ok.wall_time_s, ok.error.clip(lower=floor), marker=mk,
+                           facecolors=face, edgecolors=col, label=name)
             bad = sub[sub.error.isna()]
             if len(bad):
                 ax.scatter(bad.wall_time_s, np.full(len(bad), floor), marker=bad_mk, c=col, s=60,
@@ -192,9 +199,10 @@ def main(argv=None):
     else:
         df = load_spheric6(a.cases, a.reference_dir)
         head = ("SPHERIC test 6: MAD of C_D from the reference over t in [1.5, 8] s, in % "
-                "of the reference mean (sphsolver.studies.spheric6).")
+                "of the reference mean, and the noise (RMS of C_D minus its 0.5 s moving "
+                "average) (sphsolver.studies.spheric6).")
         ylabel = "MAD of C_D from the reference [%]"
-        cols = ["case", "n_fluid", "scheme", "beta_t", "shifting_form", "error", "noise",
+        cols = ["case", "n_fluid", "scheme", "beta_t", "c0", "shifting_form", "error", "noise",
                 "steps", "wall_time_s", "status", "pareto"]
         names = {"error": "MAD [%]", "noise": "noise RMS"}
     df["pareto"] = pareto(df)

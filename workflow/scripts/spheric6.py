@@ -3,8 +3,11 @@
 
 By hand, e.g.
 
-    python workflow/scripts/spheric6.py --re 150 --scheme recoupled --particles 20000 \\
-        --output results/validation/spheric6_Re150_recoupled.nc
+    python workflow/scripts/spheric6.py --re 150 --output spheric6_Re150.nc
+
+(the study's validated settings; about 16 min on one core) or, coarse and quick,
+
+    python workflow/scripts/spheric6.py --re 150 --particles 5000 --output coarse.nc
 
 Samples the drag coefficient C_D (pressure and viscous parts, sphsolver.numerics.forces)
 every --sample-dt seconds and writes a CF-style NetCDF file (variables
@@ -14,22 +17,18 @@ the wall time as global attributes), atomically.  With the reference folder
 present it also prints the run's deviation from the benchmark reference.
 The run logic lives in ``sphsolver.studies.spheric6.run_case``.
 
-The validation set behind results/validation/spheric6_table.md (one thread,
-NUMBA_NUM_THREADS=1, logs in logs/spheric6_*.log), then
-``python workflow/scripts/spheric6_report.py``:
+The validation set behind results/validation/spheric6_table.md is the study's
+defaults (sphsolver.studies.spheric6.SOLVER and PARTICLES: 40,000 particles,
+c0 = 20, the acoustic damper, the bulk viscosity and the wall clearance), one
+thread; ``snakemake --cores 2 validation`` runs it (the options spelt out from
+the config's spheric6_validation), then ``spheric6_report.py``:
 
     for re in 150 100 50; do for s in recoupled standard; do
-      python workflow/scripts/spheric6.py --re $re --scheme $s --particles 40000 \
-        --c0 40 --wall-clearance 0.25 \
+      python workflow/scripts/spheric6.py --re $re --scheme $s \
         --output results/validation/spheric6_Re$(printf %03d $re)_$s.nc; done; done
-    (the same at --particles 20000 and the default c0 = 20 gave the
-    spheric6_Re*_{scheme}_n20000.nc files)
-    for n in 5000 10000; do python workflow/scripts/spheric6.py --particles $n \
-        --output results/validation/spheric6_Re150_recoupled_n$n.nc; done
-    python workflow/scripts/spheric6.py --particles 10000 --c0 40 \
-        --output results/validation/spheric6_Re150_recoupled_n10000_c40.nc
-    python workflow/scripts/spheric6.py --scheme standard --max-density-error 0.1 \
-        --output results/validation/spheric6_Re150_standard_watchdog10.nc
+
+The folder's earlier sets (suffixes _c40, _xi0, _zeta0, _n20000, ...) record
+their own options in their attributes (``option_*``, ``c0``, ``n_fluid``).
 """
 
 import argparse
@@ -52,7 +51,9 @@ def build_parser():
     p.add_argument("--re", type=float, default=150.0, help="Reynolds number (> 0; benchmark: 50, 100, 150)")
     p.add_argument("--scheme", choices=tuple(SCHEMES), default="recoupled",
                    help="time stepping scheme")
-    p.add_argument("--particles", type=int, default=20000, help="approximate number of fluid particles (>= 500)")
+    p.add_argument("--particles", type=int, default=None,
+                   help="approximate number of fluid particles (>= 500); default: the study's "
+                        "(sphsolver.studies.spheric6.PARTICLES: 40000)")
     p.add_argument("--t-end", type=float, default=8.0, help="end time [s] (> 0)")
     p.add_argument("--c0", type=float, default=20.0, help="artificial sound speed (> 1)")
     p.add_argument("--beta-t", type=float, default=0.25, help="time-step factor of eq. 28, in (0, 1]")
@@ -70,14 +71,17 @@ def build_parser():
                    help="watchdog bound on |rho/rho0 - 1| (stops a diverging run), in (0, 1)")
     p.add_argument("--density-diffusion", type=float, default=0.0, metavar="DELTA",
                    help="delta of delta-SPH density diffusion, >= 0 (about 0.1; 0: off)")
-    p.add_argument("--wall-clearance", type=float, default=0.0, metavar="FRACTION",
+    p.add_argument("--wall-clearance", type=float, default=None, metavar="FRACTION",
                    help="no-penetration: keep fluid at least this x dx in front of walls, "
-                        "in [0, 0.5) (0: off)")
+                        "in [0, 0.5) (0: off); default: the study's (SOLVER: 0.25)")
     p.add_argument("--force", choices=["surface", "pairwise"], default="surface",
                    help="force on the square: surface stress (eqs. 39-41) or the sum of the "
                         "fluid-on-body-particle pair forces")
     p.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                   help="any further SolverOptions field, e.g. corrected=false (repeatable)")
+                   help="any further SolverOptions field, e.g. corrected=false (repeatable); "
+                        "the study's bulk viscosity and acoustic damper (SOLVER: "
+                        "bulk_viscosity=3, acoustic_damping=0.5, acoustic_modes=10) are "
+                        "switched off with bulk_viscosity=0 and acoustic_damping=0")
     p.add_argument("--sample-dt", type=float, default=0.01, help="C_D sampling interval [s]")
     p.add_argument("--motion-file", type=Path, default=None,
                    help="use this Motion_Body.dat instead of the Gaussian fit of the pulse")
@@ -109,7 +113,7 @@ def validate(args):
 
     if not (args.re > 0 and math.isfinite(args.re)):
         bad("--re", args.re, "a number > 0")
-    if args.particles < 500:
+    if args.particles is not None and args.particles < 500:
         bad("--particles", args.particles, "an integer >= 500")
     if not args.t_end > 0:
         bad("--t-end", args.t_end, "a number > 0")
@@ -125,7 +129,7 @@ def validate(args):
         bad("--max-density-error", args.max_density_error, "a number in (0, 1)")
     if not args.density_diffusion >= 0:
         bad("--density-diffusion", args.density_diffusion, "a number >= 0")
-    if not 0 <= args.wall_clearance < 0.5:
+    if args.wall_clearance is not None and not 0 <= args.wall_clearance < 0.5:
         bad("--wall-clearance", args.wall_clearance, "a number in [0, 0.5)")
     if not 0 < args.sample_dt <= args.t_end:
         bad("--sample-dt", args.sample_dt, "a number in (0, --t-end]")
@@ -150,17 +154,20 @@ def _run(argv):
     cli.use_threads(args.threads)
     from sphsolver.studies import spheric6 as s6
 
-    print(f"SPHERIC test 6: Re = {args.re:g}, scheme {args.scheme}, ~{args.particles} particles, "
+    print(f"SPHERIC test 6: Re = {args.re:g}, scheme {args.scheme}, "
+          f"~{args.particles or s6.PARTICLES} particles, "
           f"c0 = {args.c0:g}, t_end = {args.t_end:g} s -> {args.output}", flush=True)
     ckpt = s6.checkpoint_path(args.output)
-    ds = s6.run_case(re=args.re, scheme=args.scheme, particles=args.particles, t_end=args.t_end,
+    ds = s6.run_case(re=args.re, scheme=args.scheme, t_end=args.t_end,
                      c0=args.c0, sample_dt=args.sample_dt, beta_t=args.beta_t,
                      shifting=args.shifting, pressure=args.pressure,
-                     **{k: v for k, v in (("shifting_form", args.shifting_form),
-                                          ("fickian_a", args.fickian_a)) if v is not None},
+                     **{k: v for k, v in (("particles", args.particles),
+                                          ("shifting_form", args.shifting_form),
+                                          ("fickian_a", args.fickian_a),
+                                          ("wall_clearance", args.wall_clearance))
+                        if v is not None},
                      max_density_error=args.max_density_error,
                      density_diffusion=args.density_diffusion,
-                     wall_clearance=args.wall_clearance,
                      force=args.force, options=parse_overrides(args.option),
                      motion_file=str(args.motion_file) if args.motion_file else None,
                      progress=lambda s: print(s, flush=True), threads=args.threads,

@@ -50,15 +50,28 @@ FAST_NOISE_WIDTH = SMOOTH  # s, the fast noise (above about 7 Hz; this study's m
 LOWPASS = 0.5    # s, moving average that keeps only the slow part of C_D (diagnostic)
 COVER_TOL = 0.01  # s, how far the samples may stop short of the window's end
 
-# Where the benchmark's runs depart from SolverOptions' defaults: a sound speed
-# of 20 U_max (Mach 0.05), the default time-step factor 0.25 (beta_t = 0.4
-# is not stable at 4,900 particles: README, "SPHERIC test 6 at Re 100"), and
-# the fickian shifting (measured at Re 100, recoupled: MAD 28.9 % against
-# 34.0 % at 9,604 particles, 29.0 % against 29.2 % at 19,600 with half the
-# noise, 0.155 against 0.328; and the standard scheme runs to t = 8 with it
-# but stops at t = 1.35-1.78 s with the paper's form; results/spheric6_shifting/).
+# Where the benchmark's runs depart from SolverOptions' defaults (the validation
+# set, results/validation/; README "SPHERIC test 6"):
+# * c0 = 20 U_max (Mach 0.05) with the acoustic damper: at Re 100, 41,209
+#   particles, c0 = 20 / 30 / 40 give MAD 6.8 / 6.5 / 6.7 % and noise 0.090 /
+#   0.104 / 0.130 at 993 / 1,392 / 1,853 s (results/spheric6_acoustic/);
+# * the acoustic damper, damping ratio 0.5 on the 10 longest modes, and the bulk
+#   viscosity zeta / rho0 = 3: the box's sound (MAD 12.8 -> 9.8 -> 6.7 % at Re 100,
+#   c0 = 40, neither / bulk only / both);
+# * the wall clearance 0.25 dx: without it a stagnation-line particle gets
+#   behind the front face at t = 1.2 s above 30,000 particles;
+# * the default time-step factor 0.25 (beta_t = 0.4 is not stable at 4,900
+#   particles: README, "SPHERIC test 6 at Re 100");
+# * the fickian shifting (Re 100, recoupled: MAD 28.9 % against 34.0 % at 9,604
+#   particles, the same at 19,600 with half the noise; the standard scheme runs to
+#   t = 8 with it but stops at t = 1.35-1.78 s with the paper's form).
 SOLVER = dict(c0=20.0, beta_t=0.25, shifting=0.05, shifting_form="fickian", fickian_a=2.0,
-              max_density_error=0.05)
+              max_density_error=0.05, wall_clearance=0.25, bulk_viscosity=3.0,
+              acoustic_damping=0.5, acoustic_modes=10)
+# about 40,000 fluid particles: at Re 100 (c0 40) 9,604 / 41,209 / 78,400 particles give
+# MAD 13.1 / 6.7 / 7.1 % and noise 0.346 / 0.130 / 0.090; what is left at 78,400 is the
+# reference's own steady excess (README "damping the box's sound")
+PARTICLES = 40000
 DEFAULT_REFERENCE = Path(__file__).resolve().parents[1] / "data" / "spheric6"
 
 SERIES = {
@@ -261,12 +274,13 @@ def _row(sim, t, coef, inst):
     return {k: float(v) for k, v in vals.items()}
 
 
-def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER["c0"],
+def run_case(re=150.0, scheme="recoupled", particles=PARTICLES, t_end=8.0, c0=SOLVER["c0"],
              sample_dt=0.01, beta_t=SOLVER["beta_t"], shifting=SOLVER["shifting"],
              shifting_form=SOLVER["shifting_form"], fickian_a=SOLVER["fickian_a"],
              pressure="shepard", motion_file=None, progress=None, progress_every=0.25,
              threads=None, max_density_error=SOLVER["max_density_error"], density_diffusion=0.0,
-             wall_clearance=0.0, force="surface", options=None, checkpoint=None,
+             wall_clearance=SOLVER["wall_clearance"], force="surface", options=None,
+             checkpoint=None,
              checkpoint_minutes=0.0, resume=False):
     """Run SPHERIC test 6 and return an xarray Dataset (time series + final snapshot).
 
@@ -285,7 +299,8 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     wall_clearance: no-penetration clearance / dx (SolverOptions; 0: off).
     force: a key of FORCE_METHODS (how the force on the square is evaluated).
     options: further SolverOptions fields {name: value} (``options.parse_overrides``),
-    applied last.
+    applied last; the study's bulk viscosity and acoustic damper (SOLVER) are switched
+    off with ``{"bulk_viscosity": 0, "acoustic_damping": 0}``.
     checkpoint: file for the driver's checkpoints (every ``checkpoint_minutes``
     of wall time, and on Ctrl-C, which raises RunInterrupted); with ``resume``
     the run continues from it, bit for bit, and refuses one made with other
@@ -301,7 +316,9 @@ def run_case(re=150.0, scheme="recoupled", particles=20000, t_end=8.0, c0=SOLVER
     opts = SolverOptions(scheme=scheme, beta_t=beta_t, shifting=shifting,
                          shifting_form=shifting_form, fickian_a=fickian_a,
                          max_density_error=max_density_error,
-                         density_diffusion=density_diffusion, wall_clearance=wall_clearance)
+                         density_diffusion=density_diffusion, wall_clearance=wall_clearance,
+                         **{k: SOLVER[k] for k in ("bulk_viscosity", "acoustic_damping",
+                                                   "acoustic_modes")})
     if options:
         opts = dataclasses.replace(opts, **options).validate()
     sim = Simulation(scene, opts)
