@@ -4,7 +4,8 @@ Times whole steps (median of --repeats blocks of --steps steps, one thread,
 after a warm-up that compiles and starts the flow) with the study's solver
 settings and one option changed at a time:
 
-  default             SolverOptions as the study runs it (condition_limit = 5)
+  default             the study's numerics (SOLVER's time-step factor and shifting,
+                      condition_limit = 5), none of the options below
   condition_limit=inf the conditioning bound off
   wall_clearance=0.25 the no-penetration limit on
   density_diffusion   delta-SPH, delta = 0.1
@@ -12,6 +13,8 @@ settings and one option changed at a time:
   acoustic_damping=0.5 the damper of the box's longest sound waves (numerics.acoustic;
                       10 modes, 47 damped; with 20 modes, 172)
   viscous_wall_pressure the wall pressure with mu lap u . n (boundaries.boundary_pressure)
+  study               the study's defaults (studies.spheric6.SOLVER): the wall clearance,
+                      the bulk viscosity and the acoustic damper together
 
 and one evaluation of the force on the square by the surface integral
 (forces.body_force) and by the pairwise sum (forces.pairwise_force).
@@ -42,7 +45,10 @@ VARIANTS = {"default": {}, "condition_limit=inf": {"condition_limit": float("inf
             "bulk_viscosity=3": {"bulk_viscosity": 3.0},
             "acoustic_damping=0.5": {"acoustic_damping": 0.5},
             "acoustic_damping=0.5, 20 modes": {"acoustic_damping": 0.5, "acoustic_modes": 20},
-            "viscous_wall_pressure": {"viscous_wall_pressure": True}}
+            "viscous_wall_pressure": {"viscous_wall_pressure": True},
+            # None: the study's value (SOLVER, imported with Numba in main)
+            "study": {k: None for k in ("wall_clearance", "bulk_viscosity",
+                                        "acoustic_damping", "acoustic_modes")}}
 
 
 def _median_block(fn, steps, repeats):
@@ -80,7 +86,7 @@ def main(argv=None):
                 max_density_error=0.5)
     rows = []
     for name in variants:
-        change = VARIANTS[name]
+        change = {k: SOLVER[k] if v is None else v for k, v in VARIANTS[name].items()}
         sim = Simulation(moving_square(re=100, particles=a.particles, c0=SOLVER["c0"]),
                          SolverOptions(**base, **change))
         for _ in range(100):   # compile; the square starts to move

@@ -813,3 +813,29 @@ def test_spheric6_script_defaults_are_the_study_defaults():
     for key in ("particles", "wall_clearance", "shifting_form", "fickian_a"):
         assert getattr(args, key) is None, key
     assert args.option == []
+
+
+def test_spheric6_front_measures_against_a_second_solution(tmp_path):
+    """front.py spheric6 --second-solution: a run equal to 1.1 x a second solution has an
+    MAD of exactly 10 % against it; the reference sampled as a run is within the
+    reference's smoothing of it."""
+    import xarray as xr
+    from sphsolver.studies import spheric6 as s6
+    ref = s6.read_reference(None, 100)
+    t = np.arange(0.0, 8.0 + 1e-9, 0.01)
+    cd = {k: np.interp(t, ref["t"], ref[k]) for k in ("cd", "cd_pressure", "cd_viscous")}
+    run = tmp_path / "spheric6_Re100_recoupled_n1000_bt0.25_c20_fickian.nc"
+    xr.Dataset({k: ("time", v) for k, v in cd.items()}, coords={"time": t}, attrs=dict(
+        reynolds_number=100.0, n_fluid=1000, scheme="recoupled", beta_t=0.25, c0=20.0,
+        box_x=10.0, shifting_form="fickian", steps=10, wall_time_s=1.0,
+        status="complete")).to_netcdf(run)
+    second = tmp_path / "fd.nc"
+    xr.Dataset({"cd": ("time", cd["cd"] / 1.1)}, coords={"time": t}).to_netcdf(second)
+    out = tmp_path / "front"
+    load_script("front").main(["spheric6", "--cases", str(run), "--second-solution", str(second),
+                               "--out-md", f"{out}.md", "--out-csv", f"{out}.csv",
+                               "--out-png", f"{out}.png"])
+    r = pd.read_csv(f"{out}.csv").iloc[0]
+    assert r.mad_second == pytest.approx(10.0, rel=1e-3)
+    assert r.c0 == 20.0 and r.error < 2.0        # the run is the reference, sampled at 0.01 s
+    assert "MAD vs second solution [%]" in open(f"{out}.md").read()

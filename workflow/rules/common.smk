@@ -6,6 +6,7 @@
 # parameters that pair a case with its reference all come from sphsolver.studies.sweep.
 
 import itertools
+from pathlib import Path
 import sys
 
 from snakemake.utils import validate
@@ -155,6 +156,13 @@ def spheric6_front_files():
         out.append(f"{RESULTS}/spheric6_front/"
                    f"spheric6_Re{f['re']:03d}_{scheme}_n{n}_bt{fmt(bt)}_c{fmt(c0)}_{form}.nc")
     return out
+
+
+def spheric6_front_second_solution():
+    """front.py's --second-solution: the finite differences at the reference's grid at the
+    front's Re (results/spheric6_fd/, workflow/scripts/spheric6_fd.py), when committed."""
+    f = Path(f"results/spheric6_fd/spheric6_fd_Re{config['spheric6_front']['re']:03d}_ny300.nc")
+    return f"--second-solution {f}" if f.is_file() else ""
 
 
 # spheric6.py's flags for a config block's physics options (spheric6_validation,

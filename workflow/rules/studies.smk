@@ -146,10 +146,12 @@ rule spheric6_front:
         ),
     log:
         f"{LOGS}/spheric6_front/front.log",
+    params:
+        second=spheric6_front_second_solution(),
     conda:
         "../envs/sphsolver.yaml"
     shell:
-        "python workflow/scripts/front.py spheric6 --cases {input}"
+        "python workflow/scripts/front.py spheric6 --cases {input} {params.second}"
         " --out-md {output.md} --out-csv {output.csv} --out-png {output.png} > {log} 2>&1"
 
 

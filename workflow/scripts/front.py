@@ -54,24 +54,32 @@ def load_mixer(paths, revolution):
     return pd.DataFrame(rows)
 
 
-def load_spheric6(paths, reference_dir):
+def load_spheric6(paths, reference_dir, second=None):
+    """One row per run; with ``second`` (a file with C_D on time: a finite-difference run,
+    workflow/scripts/spheric6_fd.py) also the MAD against that second solution."""
     from sphsolver.studies import spheric6
+    if second is not None:
+        with xr.open_dataset(second) as ds:
+            second = dict(t=ds["time"].values, cd=ds["cd"].values)
     rows = []
     for p in paths:
         with xr.open_dataset(p) as ds:
             ds.load()
         a = ds.attrs
         status = _status(a)
-        mad = noise = np.nan
+        mad = noise = mad_second = np.nan
         if status == "complete":
             ref = spheric6.read_reference(reference_dir, float(a["reynolds_number"]))
             m = spheric6.metrics(ds, ref)
             mad, noise = m["mad_percent"], m["noise"]
+            if second is not None:
+                mad_second = spheric6.mad_percent(ds["time"].values, ds["cd"].values, second,
+                                                  smooth_reference=False)
         rows.append(dict(case=Path(p).stem, n_fluid=int(a["n_fluid"]),
                          n_total=int(a.get("n_total", a["n_fluid"])), scheme=a["scheme"],
                          beta_t=float(a["beta_t"]), c0=float(a["c0"]),
                          shifting_form=shifting_form_of(a),
-                         value=mad, error=mad, noise=noise,
+                         value=mad, error=mad, noise=noise, mad_second=mad_second,
                          steps=int(a["steps"]), wall_time_s=float(a["wall_time_s"]),
                          status=status))
     return pd.DataFrame(rows)
@@ -177,6 +185,9 @@ def main(argv=None):
     ap.add_argument("--reference-dir", type=Path,
                     default=None,
                     help="spheric6: folder of the benchmark's Force_Re*.dat (default: the copies shipped in sphsolver/data/spheric6)")
+    ap.add_argument("--second-solution", type=Path, default=None,
+                    help="spheric6: a second solution's C_D on time (a finite-difference run, "
+                         "workflow/scripts/spheric6_fd.py) to measure each run against too")
     ap.add_argument("--out-md", required=True)
     ap.add_argument("--out-csv", required=True)
     ap.add_argument("--out-png", required=True)
@@ -197,14 +208,19 @@ def main(argv=None):
                 "steps", "wall_time_s", "status", "pareto"]
         names = {"value": "D", "error": "error [%]"}
     else:
-        df = load_spheric6(a.cases, a.reference_dir)
+        df = load_spheric6(a.cases, a.reference_dir, a.second_solution)
         head = ("SPHERIC test 6: MAD of C_D from the reference over t in [1.5, 8] s, in % "
                 "of the reference mean, and the noise (RMS of C_D minus its 0.5 s moving "
-                "average) (sphsolver.studies.spheric6).")
+                "average) (sphsolver.studies.spheric6)."
+                + (f" MAD vs {a.second_solution.name}: the same MAD against that second "
+                   "solution (raw, not smoothed)." if a.second_solution else ""))
         ylabel = "MAD of C_D from the reference [%]"
         cols = ["case", "n_fluid", "scheme", "beta_t", "c0", "shifting_form", "error", "noise",
                 "steps", "wall_time_s", "status", "pareto"]
         names = {"error": "MAD [%]", "noise": "noise RMS"}
+        if a.second_solution:
+            cols.insert(cols.index("noise") + 1, "mad_second")
+            names["mad_second"] = "MAD vs second solution [%]"
     df["pareto"] = pareto(df)
     df = df.sort_values("wall_time_s")
     df.to_csv(a.out_csv, index=False)
