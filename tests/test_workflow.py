@@ -7,6 +7,7 @@ configuration end to end) and `test_failed_case_log_ends_in_the_error`.
 import importlib.util
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -142,6 +143,31 @@ def test_factorial_limit_runs_fine_levels_with_defaults_only(tmp_path):
     assert stems == {f"circular-co-re3.94-n800-{s}-bt{b}.nc" for s in ("recoupled", "standard")
                      for b in ("0.25", "0.4")} | {"circular-co-re3.94-n1600-recoupled-bt0.4.nc"}
     assert out.count("--keep-diverged") == 5, out
+
+
+@needs_snakemake
+def test_spheric6_front_keeps_c0_on_the_fine_levels_and_the_physics(tmp_path):
+    """spheric6_front: the factorial up to factorial_max_particles, above it the first
+    scheme, beta_t and form at every c0; each run gets its c0 and the physics options
+    (the validation set's unless the front names its own)."""
+    cfg = tmp_path / "s6.yaml"
+    cfg.write_text("spheric6_front:\n  re: 100\n  resolutions: [1000, 2000]\n"
+                   "  schemes: [recoupled, standard]\n  beta_ts: [0.25]\n  c0s: [20, 40]\n"
+                   "  physics: {bulk_viscosity: 0.0}\n"
+                   "  factorial_max_particles: 1000\n  t_end: 1.0\n")
+    r = snakemake("-n", "-p", "spheric6_front", "--configfile", str(cfg),
+                  "--config", f"results_dir={tmp_path}/never-written")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    cmds = [l for l in out.splitlines() if "workflow/scripts/spheric6.py" in l]
+    stems = {re.search(r"--output \S+/(spheric6_Re100_\S+)\.nc", c).group(1) for c in cmds}
+    assert stems == ({f"spheric6_Re100_{s}_n1000_bt0.25_c{c}_fickian"
+                      for s in ("recoupled", "standard") for c in (20, 40)}
+                     | {f"spheric6_Re100_recoupled_n2000_bt0.25_c{c}_fickian" for c in (20, 40)})
+    for c in cmds:
+        c0 = re.search(r"_c(\d+)_fickian", c).group(1)
+        assert f"--c0 {c0} " in c and "--option bulk_viscosity=0.0" in c, c
+        assert "acoustic_damping" not in c and "--wall-clearance" not in c, c
 
 
 @needs_snakemake
