@@ -35,6 +35,18 @@ def snakemake(*args, timeout=300):
                           capture_output=True, text=True, timeout=timeout)
 
 
+def dry_run(tmp_path, target, config_text):
+    """`snakemake -n -p TARGET` with a config file holding config_text, results into a
+    folder never written; returns the printed plan (asserting the dry run succeeded)."""
+    cfg = tmp_path / f"{target}.yaml"
+    cfg.write_text(config_text)
+    r = snakemake("-n", "-p", target, "--configfile", str(cfg),
+                  "--config", f"results_dir={tmp_path}/never-written")
+    out = r.stdout + r.stderr
+    assert r.returncode == 0, out
+    return out
+
+
 def load_script(name):
     """The script as a module, with its folder on sys.path as `python script.py` has it
     (its siblings: checkout, table)."""
@@ -129,14 +141,10 @@ def test_sweep_blocks_join_their_cases(tmp_path):
 
 @needs_snakemake
 def test_factorial_limit_runs_fine_levels_with_defaults_only(tmp_path):
-    cfg = tmp_path / "front.yaml"
-    cfg.write_text("sweep:\n  geometry: [circular]\n  rotation: [co]\n  re: [3.94]\n"
-                   "  particles: [800, 1600]\n  scheme: [recoupled, standard]\n"
-                   "  beta_t: [0.4, 0.25]\nfactorial_max_particles: 800\nkeep_diverged: true\n")
-    r = snakemake("-n", "-p", "front", "--configfile", str(cfg),
-                  "--config", f"results_dir={tmp_path}/never-written")
-    out = r.stdout + r.stderr
-    assert r.returncode == 0, out
+    out = dry_run(tmp_path, "front",
+                  "sweep:\n  geometry: [circular]\n  rotation: [co]\n  re: [3.94]\n"
+                  "  particles: [800, 1600]\n  scheme: [recoupled, standard]\n"
+                  "  beta_t: [0.4, 0.25]\nfactorial_max_particles: 800\nkeep_diverged: true\n")
     names = {w for w in out.split() if w.startswith(f"{tmp_path}/never-written/cases/")}
     stems = {Path(n.rstrip(",")).name for n in names}
     # 2 x 2 at 800 particles, only the first values (recoupled, beta_t 0.4) at 1600
@@ -150,15 +158,11 @@ def test_spheric6_front_keeps_c0_on_the_fine_levels_and_the_physics(tmp_path):
     """spheric6_front: the factorial up to factorial_max_particles, above it the first
     scheme, beta_t and form at every c0; each run gets its c0 and the physics options
     (the validation set's unless the front names its own)."""
-    cfg = tmp_path / "s6.yaml"
-    cfg.write_text("spheric6_front:\n  re: 100\n  resolutions: [1000, 2000]\n"
-                   "  schemes: [recoupled, standard]\n  beta_ts: [0.25]\n  c0s: [20, 40]\n"
-                   "  physics: {bulk_viscosity: 0.0}\n"
-                   "  factorial_max_particles: 1000\n  t_end: 1.0\n")
-    r = snakemake("-n", "-p", "spheric6_front", "--configfile", str(cfg),
-                  "--config", f"results_dir={tmp_path}/never-written")
-    out = r.stdout + r.stderr
-    assert r.returncode == 0, out
+    out = dry_run(tmp_path, "spheric6_front",
+                  "spheric6_front:\n  re: 100\n  resolutions: [1000, 2000]\n"
+                  "  schemes: [recoupled, standard]\n  beta_ts: [0.25]\n  c0s: [20, 40]\n"
+                  "  physics: {bulk_viscosity: 0.0}\n"
+                  "  factorial_max_particles: 1000\n  t_end: 1.0\n")
     cmds = [l for l in out.splitlines() if "workflow/scripts/spheric6.py" in l]
     stems = {re.search(r"--output \S+/(spheric6_Re100_\S+)\.nc", c).group(1) for c in cmds}
     assert stems == ({f"spheric6_Re100_{s}_n1000_bt0.25_c{c}_fickian"

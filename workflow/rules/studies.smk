@@ -162,8 +162,8 @@ rule spheric6_front:
 # zeta / rho0 = 3 and the acoustic damper of the box's longest waves; README
 # "SPHERIC test 6").  The folder's earlier sets keep their suffixes (_c40: c0 =
 # 40; _xi0: no acoustic damper; _zeta0: neither damper; _n20000: the paper's
-# 20,000 particles).  About 16 min per run on one core; the runs checkpoint and
-# resume.
+# 20,000 particles).  About 8-16 min per run on one core, by host; the runs
+# checkpoint and resume.
 
 
 rule spheric6_case:

@@ -58,9 +58,10 @@ def load_spheric6(paths, reference_dir, second=None):
     """One row per run; with ``second`` (a file with C_D on time: a finite-difference run,
     workflow/scripts/spheric6_fd.py) also the MAD against that second solution."""
     from sphsolver.studies import spheric6
+    other = None
     if second is not None:
         with xr.open_dataset(second) as ds:
-            second = dict(t=ds["time"].values, cd=ds["cd"].values)
+            other = dict(t=ds["time"].values, cd=ds["cd"].values)
     rows = []
     for p in paths:
         with xr.open_dataset(p) as ds:
@@ -72,8 +73,8 @@ def load_spheric6(paths, reference_dir, second=None):
             ref = spheric6.read_reference(reference_dir, float(a["reynolds_number"]))
             m = spheric6.metrics(ds, ref)
             mad, noise = m["mad_percent"], m["noise"]
-            if second is not None:
-                mad_second = spheric6.mad_percent(ds["time"].values, ds["cd"].values, second,
+            if other is not None:
+                mad_second = spheric6.mad_percent(ds["time"].values, ds["cd"].values, other,
                                                   smooth_reference=False)
         rows.append(dict(case=Path(p).stem, n_fluid=int(a["n_fluid"]),
                          n_total=int(a.get("n_total", a["n_fluid"])), scheme=a["scheme"],

@@ -5,7 +5,7 @@ By hand, e.g.
 
     python workflow/scripts/spheric6.py --re 150 --output spheric6_Re150.nc
 
-(the study's validated settings; about 16 min on one core) or, coarse and quick,
+(the study's validated settings; 8-16 min on one core, by host) or, coarse and quick,
 
     python workflow/scripts/spheric6.py --re 150 --particles 5000 --output coarse.nc
 

@@ -68,9 +68,11 @@ COVER_TOL = 0.01  # s, how far the samples may stop short of the window's end
 SOLVER = dict(c0=20.0, beta_t=0.25, shifting=0.05, shifting_form="fickian", fickian_a=2.0,
               max_density_error=0.05, wall_clearance=0.25, bulk_viscosity=3.0,
               acoustic_damping=0.5, acoustic_modes=10)
-# about 40,000 fluid particles: at Re 100 (c0 40) 9,604 / 41,209 / 78,400 particles give
-# MAD 13.1 / 6.7 / 7.1 % and noise 0.346 / 0.130 / 0.090; what is left at 78,400 is the
-# reference's own steady excess (README "damping the box's sound")
+# about 40,000 fluid particles: at Re 100, c0 = 20 (results/spheric6_front/), 19,600 /
+# 41,209 / 78,400 particles are 5.0 / 3.0 / 1.8 % (MAD) from the finite differences at
+# the reference's grid, with noise 0.135 / 0.087 / 0.070; doubling them moves the mean
+# C_D by 1.3 %.  Against the reference the MAD floors at 6.5-8.1 %, the two grid
+# solutions' own disagreement (README "SPHERIC test 6 at Re 100")
 PARTICLES = 40000
 DEFAULT_REFERENCE = Path(__file__).resolve().parents[1] / "data" / "spheric6"
 
